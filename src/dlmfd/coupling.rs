@@ -12,7 +12,8 @@
 //! particles. The sums over the interior points use the exact reduction, those
 //! over the boundary points are the same on every rank: F is rank-invariant.
 
-use super::particle::{cross, sub, Particle};
+use super::motion::{advance_free, fluid_moments, WallContact};
+use super::particle::{cross, sub, Motion, Particle};
 use super::stencil::Constraint;
 use super::uzawa::{solve_boundary, UzawaParams, UzawaStats};
 use super::DlmfdError;
@@ -43,6 +44,10 @@ pub struct DlmfdParams {
     /// boundary points retracted inwards by this × the surface cell size
     pub retract: Real,
     pub uzawa: UzawaParams,
+    /// gravity acting on free particles (their buoyant weight, m/s²)
+    pub gravity: Vec3,
+    /// free particles' contacts with the domain walls
+    pub contact: WallContact,
 }
 
 impl Default for DlmfdParams {
@@ -56,6 +61,8 @@ impl Default for DlmfdParams {
             exact_cells: true,
             retract: 0.3,
             uzawa: UzawaParams::default(),
+            gravity: [0.0; 3],
+            contact: WallContact::default(),
         }
     }
 }
@@ -97,6 +104,19 @@ impl DlmfdParams {
                 allowed: "0..=8",
             });
         }
+        if !self.gravity.iter().all(|g| g.is_finite()) {
+            return Err(DlmfdError::Param {
+                what: "gravity (a component)",
+                value: self
+                    .gravity
+                    .iter()
+                    .copied()
+                    .find(|g| !g.is_finite())
+                    .unwrap_or(0.0),
+                allowed: "finite",
+            });
+        }
+        self.contact.check()?;
         if !(self.uzawa.tolerance > 0.0 && self.uzawa.tolerance < 1.0) {
             return Err(DlmfdError::Param {
                 what: "uzawa tolerance",
@@ -144,6 +164,8 @@ pub struct Dlmfd {
     pub dlmfd_s: Real,
     pub uzawa_iterations: usize,
     pub steps: u64,
+    /// per particle, ∫_P u dV and ∫_P r × u dV at its current position (`motion`)
+    moments: Vec<(Vec3, Vec3)>,
 }
 
 impl Dlmfd {
@@ -167,7 +189,12 @@ impl Dlmfd {
         )?;
         let np = constraint.n_points();
         let sweeps = params.sweeps;
+        let moments = particles
+            .iter()
+            .map(|p| fluid_moments(comm, flow, p))
+            .collect();
         Ok(Dlmfd {
+            moments,
             particles,
             params,
             constraint,
@@ -282,6 +309,27 @@ impl Dlmfd {
                 torque: *t,
             });
         }
+        if self.particles.iter().any(|p| p.motion == Motion::Free) {
+            let finest = (0..flow.tree.len())
+                .map(|i| flow.tree.level(i))
+                .max()
+                .unwrap_or(0);
+            let h = flow.tree.domain().cell_size(finest);
+            self.moments = advance_free(
+                comm,
+                flow,
+                &mut self.particles,
+                &self.moments,
+                &force,
+                &torque,
+                fs.dt,
+                self.params.rho_f,
+                self.params.gravity,
+                &self.params.contact,
+                h,
+            );
+            check_inside(flow.tree.domain(), &self.particles, flow.step, flow.t)?;
+        }
         let flow_s = (t1 - t0).as_secs_f64() - hook_s;
         let dlmfd_s = t1.elapsed().as_secs_f64() + hook_s;
         self.flow_s += flow_s;
@@ -395,6 +443,31 @@ impl Dlmfd {
         }
         Ok((uz, force, torque))
     }
+}
+
+/// Stop the run when a free particle has left the domain through a bounded side
+/// (a wall without contacts, or a step far too long for them).
+fn check_inside(
+    domain: &crate::octree::Domain,
+    particles: &[Particle],
+    step: u64,
+    time: Real,
+) -> Result<(), DlmfdError> {
+    let lo = domain.origin();
+    let len = domain.lengths();
+    for (i, p) in particles.iter().enumerate() {
+        for a in 0..3 {
+            if !domain.periodic()[a] && !(p.centre[a] > lo[a] && p.centre[a] < lo[a] + len[a]) {
+                return Err(DlmfdError::Escaped {
+                    index: i,
+                    step,
+                    time,
+                    centre: p.centre,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Refuse particles with bad values, partly outside a bounded side, or overlapping.

@@ -62,6 +62,13 @@ pub enum DlmfdError {
         point: usize,
         x: Vec3,
     },
+    #[error("step {step}, t = {time}: free particle {index} left the domain (centre {centre:?}): give the walls contacts (dlmfd contact_time) or shorten the step")]
+    Escaped {
+        index: usize,
+        step: u64,
+        time: Real,
+        centre: Vec3,
+    },
     #[error(transparent)]
     Flow(#[from] crate::flow::FlowError),
     #[error(transparent)]

@@ -53,9 +53,11 @@
 
 pub mod coupling;
 pub mod error;
+pub mod motion;
 pub mod particle;
 pub mod points;
 pub mod refine;
+pub mod settling;
 pub mod sphere;
 pub mod stencil;
 pub mod uzawa;
@@ -63,6 +65,7 @@ pub mod validate;
 
 pub use coupling::{Dlmfd, DlmfdParams, DlmfdStats, ForceRecord};
 pub use error::DlmfdError;
+pub use motion::WallContact;
 pub use particle::{Motion, Particle};
 pub use refine::SurfaceRefine;
 pub use uzawa::{UzawaParams, UzawaStats};

@@ -5,9 +5,14 @@
 //!   20 < Re ≤ 260:  C_D = 24/Re (1 + 0.1935 Re^0.6305)
 //!   260 < Re ≤ 1500: log10 C_D = 1.6435 − 1.1242 w + 0.1558 w², w = log10 Re
 //!
-//! The domain is the Gerris deck's (`peers/gerris/sphere_re100.gfs`): x ∈ [−4, 12],
-//! y, z ∈ [−4, 4] (two roots of side 8), sphere of diameter 1 centred at (−1, 0, 0),
-//! inlet U = 1 at x = −4, outflow at x = 12, free-slip sides, ν = 1/Re, the fluid
+//! Two domains (`SphereBox`). `Gerris` is the deck's (`peers/gerris/sphere_re100.gfs`),
+//! for the side-by-side bench: x ∈ [−4, 12], y, z ∈ [−4, 4] (two roots of side 8),
+//! sphere of diameter 1 centred at (−1, 0, 0). Its sides 4 D away and its inlet 3 D
+//! upstream confine the flow: a sphere's disturbance decays like 1/r at low Re, so the
+//! drag there is not Clift's unbounded one. `Wide`, for the validation against Clift:
+//! x ∈ [−8, 24], y, z ∈ [−8, 8] (4 × 2 × 2 roots), sphere at the origin, 8 D upstream
+//! and to the sides (a quarter of the Gerris box's blockage). Both: inlet U = 1 at
+//! x_lo, outflow at x_hi, free-slip sides, ν = 1/Re, the fluid
 //! started at u = U. The mesh: level 3 (h = D) far away, the surface shell at the
 //! level giving the asked cells per diameter, the wake followed by the wavelet
 //! criterion, adapted every few steps. The run stops when C_D has changed by less
@@ -34,9 +39,29 @@ pub fn clift(re: Real) -> Real {
     }
 }
 
+/// The box around the fixed sphere (see the file header).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum SphereBox {
+    /// the Gerris deck's 16 × 8 × 8 D box, sphere 3 D from the inlet
+    Gerris,
+    /// 32 × 16 × 16 D, sphere 8 D from the inlet and the sides
+    Wide,
+}
+
+impl SphereBox {
+    /// (roots per axis, origin, sphere centre); roots have side 8 D.
+    fn layout(self) -> ([u32; 3], [Real; 3], [Real; 3]) {
+        match self {
+            SphereBox::Gerris => ([2, 1, 1], [-4.0; 3], [-1.0, 0.0, 0.0]),
+            SphereBox::Wide => ([4, 2, 2], [-8.0; 3], [0.0; 3]),
+        }
+    }
+}
+
 /// One fixed-sphere run.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SphereRun {
+    pub domain: SphereBox,
     pub re: Real,
     pub cells_per_d: u32,
     /// lowest level (3: h = D on the Gerris domain)
@@ -57,6 +82,7 @@ pub struct SphereRun {
 impl SphereRun {
     pub fn new(re: Real, cells_per_d: u32) -> SphereRun {
         SphereRun {
+            domain: SphereBox::Gerris,
             re,
             cells_per_d,
             min_level: 3,
@@ -101,8 +127,9 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
     }
     let t0 = Instant::now();
     let (d, u0) = (1.0, 1.0);
-    let domain = Domain::new([2, 1, 1], [-4.0, -4.0, -4.0], 8.0, [false; 3])?;
-    let particles = vec![Particle::sphere(d, 1.0, [-1.0, 0.0, 0.0], Motion::Fixed)];
+    let (roots, origin, centre) = case.domain.layout();
+    let domain = Domain::new(roots, origin, 8.0, [false; 3])?;
+    let particles = vec![Particle::sphere(d, 1.0, centre, Motion::Fixed)];
     super::coupling::check_particles(&domain, &particles)?;
     let refine = SurfaceRefine::for_diameter(&domain, d, case.cells_per_d, case.min_level)?;
     let tree = refine.initial_tree(&domain, &particles);

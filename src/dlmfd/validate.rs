@@ -5,10 +5,12 @@
 //! time and µs per cell per step. The gate (2 % at Re 20 and 100, on the finest
 //! run; 2 % of the mean 0.656 at Re 300) is the issue's; the `--quick` gate of 10 %
 //! on 8 cells/D only checks that the coupling works on a mesh too coarse to be
-//! accurate. `sphere-reRE-N` runs one resolution (the Gerris side-by-side uses
-//! N = 16 and 32; gate 3 % below 32 cells/D, 2 % from 32).
+//! accurate. The study runs in the wide box (`SphereBox::Wide`: Clift's drag is for
+//! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
+//! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
+//! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box.
 
-use super::sphere::{run as run_sphere, SphereRun};
+use super::sphere::{run as run_sphere, SphereBox, SphereRun};
 use super::DlmfdError;
 use crate::flow::validate::{Figure, Report};
 use crate::math::Real;
@@ -20,12 +22,32 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re20", "DLM/FD fixed sphere, Re 20, 8/16/32 cells per D: C_D within 2 % of Clift (2.715) on the finest"),
     ("sphere-re100", "DLM/FD fixed sphere, Re 100, 8/16/32 cells per D: C_D within 2 % of Clift (1.087) on the finest"),
     ("sphere-re300", "DLM/FD fixed sphere, Re 300 (unsteady), 8/16/32 cells per D: mean C_D within 2 % of 0.656 (Johnson & Patel)"),
-    ("sphere-re20-8", "DLM/FD fixed sphere, Re 20, 8 cells per D only: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
-    ("sphere-re20-16", "DLM/FD fixed sphere, Re 20, 16 cells per D only: C_D within 3 % of Clift"),
-    ("sphere-re20-32", "DLM/FD fixed sphere, Re 20, 32 cells per D only: C_D within 2 % of Clift"),
-    ("sphere-re100-8", "DLM/FD fixed sphere, Re 100, 8 cells per D only: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
+    ("sphere-re20-8", "DLM/FD fixed sphere, Re 20, 8 cells per D only, Gerris box: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
+    ("sphere-re20-16", "DLM/FD fixed sphere, Re 20, 16 cells per D only, Gerris box: C_D within 3 % of Clift"),
+    ("sphere-re20-32", "DLM/FD fixed sphere, Re 20, 32 cells per D only, Gerris box: C_D within 2 % of Clift"),
+    ("sphere-re100-8", "DLM/FD fixed sphere, Re 100, 8 cells per D only, Gerris box: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
     ("sphere-re100-16", "DLM/FD fixed sphere, Re 100, 16 cells per D only (the Gerris side-by-side): C_D within 3 % of Clift"),
     ("sphere-re100-32", "DLM/FD fixed sphere, Re 100, 32 cells per D only (the Gerris side-by-side): C_D within 2 % of Clift"),
+    ("sphere-re20-wide-8", "DLM/FD fixed sphere, Re 20, 8 cells per D, the study's wide box: C_D within 3 % of Clift (2.715)"),
+    ("sphere-re20-wide-16", "DLM/FD fixed sphere, Re 20, 16 cells per D, the study's wide box: C_D within 3 % of Clift (2.715)"),
+    ("sphere-re20-wide-32", "DLM/FD fixed sphere, Re 20, 32 cells per D, the study's wide box: C_D within 2 % of Clift (2.715)"),
+    ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
+    ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
+    ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
+    ("ten-cate-e1", "DLM/FD settling sphere in a closed box, ten Cate et al. 2002 E1 (Re 1.5), 6/12/24 cells per D: u_max within 3 % on the finest; trajectory to rest (CSV + PNG with --out)"),
+    ("ten-cate-e2", "DLM/FD settling sphere, ten Cate E2 (Re 4.1), 6/12/24 cells per D: u_max within 3 % on the finest"),
+    ("ten-cate-e3", "DLM/FD settling sphere, ten Cate E3 (Re 11.6), 6/12/24 cells per D: u_max within 3 % on the finest"),
+    ("ten-cate-e4", "DLM/FD settling sphere, ten Cate E4 (Re 31.9), 6/12/24 cells per D: u_max within 3 % on the finest"),
+    ("ten-cate-e1-12", "ten Cate E1 at 12 cells per D only (also -6, -24)"),
+    ("ten-cate-e2-12", "ten Cate E2 at 12 cells per D only (also -6, -24)"),
+    ("ten-cate-e3-12", "ten Cate E3 at 12 cells per D only (also -6, -24)"),
+    ("ten-cate-e4-12", "ten Cate E4 at 12 cells per D only (also -6, -24)"),
+    ("ten-cate-e1-24", "ten Cate E1 at 24 cells per D only"),
+    ("ten-cate-e2-24", "ten Cate E2 at 24 cells per D only"),
+    ("ten-cate-e3-24", "ten Cate E3 at 24 cells per D only"),
+    ("ten-cate-e4-24", "ten Cate E4 at 24 cells per D only"),
+    ("ten-cate-e1-6", "ten Cate E1 at 6 cells per D only"),
+    ("ten-cate-e4-6", "ten Cate E4 at 6 cells per D only"),
 ];
 
 #[allow(clippy::too_many_arguments)]
@@ -67,19 +89,27 @@ fn figure(
 }
 
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
+    if let Some(rest) = name.strip_prefix("ten-cate-") {
+        return ten_cate(comm, name, rest, quick, out);
+    }
     // "sphere-reRE" (the convergence study) or "sphere-reRE-N" (one run at N cells/D,
     // for the side-by-side bench)
     let bad = || {
         DlmfdError::Param {
         what: "validation case",
         value: Real::NAN,
-        allowed: "sphere-re20, sphere-re100, sphere-re300, or one resolution as sphere-reRE-N (N cells per diameter)",
+        allowed: "sphere-re20, sphere-re100, sphere-re300, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter",
     }
     };
     let rest = name.strip_prefix("sphere-re").ok_or_else(bad)?;
-    let (re_s, single) = match rest.split_once('-') {
-        Some((a, b)) => (a, Some(b.parse::<u32>().map_err(|_| bad())?)),
-        None => (rest, None),
+    // the study runs in the wide box (Clift is unbounded flow), `-N` in the Gerris
+    // deck's box (the side-by-side), `-wide-N` one resolution of the study
+    let (re_s, single, wide) = match rest.split_once('-') {
+        Some((a, b)) => match b.strip_prefix("wide-") {
+            Some(n) => (a, Some(n.parse::<u32>().map_err(|_| bad())?), true),
+            None => (a, Some(b.parse::<u32>().map_err(|_| bad())?), false),
+        },
+        None => (rest, None, !quick),
     };
     let re: Real = match re_s {
         "20" => 20.0,
@@ -107,6 +137,9 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
     let last = resolutions.len() - 1;
     for (i, &n) in resolutions.iter().enumerate() {
         let mut case = SphereRun::new(re, n);
+        if wide {
+            case.domain = SphereBox::Wide;
+        }
         if quick {
             case.t_end = 6.0;
             case.t_min = 3.0;
@@ -160,6 +193,153 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
                 let _ = writeln!(f, "{t},{cd}");
             }
         }
+    }
+    Ok(Report {
+        name: name.into(),
+        pass: figures.iter().all(|f| f.pass),
+        figures,
+    })
+}
+
+/// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
+/// per D); `--quick`: 6 cells per D for 0.25 s, the start of the fall only (the
+/// rank test), no gate.
+fn ten_cate(
+    comm: &Comm,
+    name: &str,
+    rest: &str,
+    quick: bool,
+    out: Option<&Path>,
+) -> Result<Report, DlmfdError> {
+    use super::settling::{run as settle, SettlingRun, TEN_CATE};
+    let bad = || {
+        DlmfdError::Param {
+        what: "ten Cate case",
+        value: Real::NAN,
+        allowed: "ten-cate-e1 .. ten-cate-e4, or ten-cate-eN-C with C = 6, 12, 24 or 48 cells per diameter",
+    }
+    };
+    let (e, cells) = match rest.split_once('-') {
+        Some((e, c)) => (e, Some(c.parse::<u32>().map_err(|_| bad())?)),
+        None => (rest, None),
+    };
+    let case = match e {
+        "e1" => 0,
+        "e2" => 1,
+        "e3" => 2,
+        "e4" => 3,
+        _ => return Err(bad()),
+    };
+    let levels: Vec<u8> = match (cells, quick) {
+        (Some(6), _) => vec![3],
+        (Some(12), _) => vec![4],
+        (Some(24), _) => vec![5],
+        (Some(48), _) => vec![6],
+        (Some(_), _) => return Err(bad()),
+        (None, true) => vec![3],
+        (None, false) => vec![3, 4, 5],
+    };
+    let source = "VALIDATION.md §2: ten Cate et al. 2002, u_max in the box";
+    let mut figures = Vec::new();
+    let last = levels.len() - 1;
+    let mut curves: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+    for (i, &level) in levels.iter().enumerate() {
+        let mut run = SettlingRun::new(case, level);
+        if quick {
+            run.t_end = 0.25;
+        }
+        let r = settle(comm, &run)?;
+        let tag = format!("{name} {:.0} cells/D", run.cells_per_d());
+        let gate = if i == last && !quick {
+            0.03
+        } else {
+            Real::INFINITY
+        };
+        figures.push(figure(
+            tag.clone(),
+            "u_max",
+            r.u_max,
+            TEN_CATE[case].3,
+            gate,
+            source,
+            r.cells,
+            r.steps,
+            r.wall_s,
+        ));
+        let info = |metric: &str, v: Real| {
+            figure(
+                tag.clone(),
+                metric,
+                v,
+                0.0,
+                Real::INFINITY,
+                "reported",
+                r.cells,
+                r.steps,
+                r.wall_s,
+            )
+        };
+        figures.push(info("time of u_max (s)", r.t_u_max));
+        figures.push(info("end time (s)", r.t));
+        figures.push(info("final gap to the floor (m)", r.gap));
+        figures.push(info("max cells", r.cells_max as Real));
+        figures.push(info("uzawa iterations per step", r.uzawa_per_step));
+        figures.push(info("DLM/FD share of step time", r.dlmfd_share));
+        figures.push(info("us per cell per step", r.us_per_cell_step));
+        figures.push(info("ranks holding the sphere", r.ranks_holding as Real));
+        if let (Some(dir), true) = (out, comm.is_root()) {
+            let path = dir.join(format!("{name}-{level}.csv"));
+            let text: String = std::iter::once("t,z,w\n".to_string())
+                .chain(r.history.iter().map(|(t, z, w)| format!("{t},{z},{w}\n")))
+                .collect();
+            std::fs::write(&path, text).map_err(|e| DlmfdError::Param {
+                what: "output file",
+                value: Real::NAN,
+                allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
+            })?;
+        }
+        curves.push((
+            format!("{:.0} cells/D", run.cells_per_d()),
+            r.history.iter().map(|h| (h.0, -h.2)).collect(),
+        ));
+    }
+    if let (Some(dir), true) = (out, comm.is_root()) {
+        use crate::io::plot::{write_png, Curve, Plot};
+        let t_max = curves
+            .iter()
+            .flat_map(|c| c.1.last().map(|p| p.0))
+            .fold(0.0, Real::max);
+        let reference = [(0.0, TEN_CATE[case].3), (t_max, TEN_CATE[case].3)];
+        let mut cs: Vec<Curve> = curves
+            .iter()
+            .map(|(l, p)| Curve {
+                label: l,
+                points: p,
+                reference: false,
+            })
+            .collect();
+        cs.push(Curve {
+            label: "ten Cate et al. 2002: u_max",
+            points: &reference,
+            reference: true,
+        });
+        let title = format!("settling sphere, ten Cate {}", TEN_CATE[case].0);
+        let path = dir.join(format!("{name}.png"));
+        write_png(
+            &path,
+            &Plot {
+                title: &title,
+                x_label: "t (s)",
+                y_label: "settling speed (m/s)",
+                curves: &cs,
+                log_y: false,
+            },
+        )
+        .map_err(|e| DlmfdError::Param {
+            what: "plot",
+            value: Real::NAN,
+            allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
+        })?;
     }
     Ok(Report {
         name: name.into(),

@@ -1,0 +1,280 @@
+//! Newton–Euler for the free particles of a DLM/FD step (seed eqs. 16–17 with the
+//! hydrodynamic force and torque of eqs. 18–19), integrated as Breugem (2012, JCP
+//! 231:4469, §2.3 eqs. 11–12) does for direct forcing:
+//!
+//! ```text
+//! ρ_p V_p dU/dt = F_ib + ρ_f d/dt ∫_P u dV + (ρ_p − ρ_f) V_p g + F_c
+//! d(I ω)/dt     = T_ib + ρ_f d/dt ∫_P r × u dV + T_c
+//! ```
+//!
+//! F_ib, T_ib are the multiplier sums of the step (`coupling`, −ρ_f Σ μ); the
+//! integrals of the fluid velocity over the particle, taken before and after the
+//! step at the same particle position, carry the momentum of the fluid inside it.
+//! Because the multipliers also force the interior cells, that momentum change is
+//! in F_ib too and the two cancel to round-off in steady motion: the scheme stays
+//! stable at density ratios near one, where the rigid-body approximation
+//! ρ_f V_p dU/dt of Uhlmann (2005) does not (ten Cate's spheres are at 1.16).
+//! Gravity enters as the buoyant weight: the fluid carries no hydrostatic
+//! pressure. The cell volume fraction inside a particle is φ = clamp(½ − d/h, 0, 1)
+//! from the signed distance d of the cell centre (exact for a plane cut through
+//! the cell centre's normal direction, second order for a curved one).
+//!
+//! Rotation uses the world-frame angular momentum L = R I_b Rᵀ ω with I_b the
+//! principal (diagonal) body inertia: L is stepped by the torque, the orientation
+//! turned by the midpoint ω, and ω recovered from L in the new frame, so the
+//! gyroscopic term ω × I ω of a non-spherical body is in exactly.
+//!
+//! Contacts with the domain's walls (every bounded side that is not an inlet or
+//! an outflow) are a linear spring–dashpot on the normal overlap δ = range − gap
+//! (Glowinski et al. 1999's safety zone when range > 0), k and γ from the contact
+//! time and restitution as in `crate::dem::law` (Wachs et al. 2012), sub-cycled
+//! within the fluid step with the hydrodynamic force held fixed (seed §2.3).
+
+use super::particle::{cross, sub, Motion, Particle};
+use super::DlmfdError;
+use crate::dem::particles::{rotate, rotate_inv, turn};
+use crate::flow::{Flow, Wall};
+use crate::math::{Real, Vec3};
+use crate::parallel::{reduce, Comm};
+
+/// Wall contacts of free particles.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct WallContact {
+    /// contact duration of a particle against a wall (s); 0: no contacts
+    pub contact_time: Real,
+    /// normal restitution coefficient (0, 1]
+    pub restitution: Real,
+    /// the contact starts at this gap, in surface cells (Glowinski's safety zone)
+    pub range_cells: Real,
+}
+
+impl Default for WallContact {
+    fn default() -> Self {
+        WallContact {
+            contact_time: 0.0,
+            restitution: 0.9,
+            range_cells: 0.0,
+        }
+    }
+}
+
+impl WallContact {
+    pub fn check(&self) -> Result<(), DlmfdError> {
+        if !(self.contact_time >= 0.0 && self.contact_time.is_finite()) {
+            return Err(DlmfdError::Param {
+                what: "wall contact time (s)",
+                value: self.contact_time,
+                allowed: ">= 0 (0: no contacts)",
+            });
+        }
+        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
+            return Err(DlmfdError::Param {
+                what: "wall restitution",
+                value: self.restitution,
+                allowed: "(0, 1]",
+            });
+        }
+        if !(self.range_cells >= 0.0 && self.range_cells <= 4.0) {
+            return Err(DlmfdError::Param {
+                what: "wall contact range (surface cells)",
+                value: self.range_cells,
+                allowed: "0..=4",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// ∫_P u dV and ∫_P (x − X) × u dV over the cells (volume fraction φ).
+pub fn fluid_moments(comm: &Comm, flow: &Flow, p: &Particle) -> (Vec3, Vec3) {
+    let mesh = &flow.mesh;
+    let reach = p.bounding_radius();
+    let n = mesh.n_own();
+    let frac = |l: usize| -> Real {
+        let x = mesh.centre(l);
+        let h = mesh.h(l);
+        let r = sub(x, p.centre);
+        let far = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt() - reach;
+        if far > h {
+            return 0.0;
+        }
+        (0.5 - p.signed_distance(x) / h).clamp(0.0, 1.0)
+    };
+    let near: Vec<(usize, Real)> = (0..n)
+        .filter_map(|l| {
+            let f = frac(l);
+            (f > 0.0).then_some((l, f * mesh.volume(l)))
+        })
+        .collect();
+    let m = near.len();
+    let lin: Vec3 = std::array::from_fn(|c| {
+        reduce::sum_by(comm, m, |e| {
+            let (l, w) = near[e];
+            w * flow.u[c][l]
+        })
+    });
+    let ang: Vec3 = std::array::from_fn(|c| {
+        reduce::sum_by(comm, m, |e| {
+            let (l, w) = near[e];
+            let u = [flow.u[0][l], flow.u[1][l], flow.u[2][l]];
+            w * cross(sub(mesh.centre(l), p.centre), u)[c]
+        })
+    });
+    (lin, ang)
+}
+
+/// The planes a particle can touch: (a point, the inward normal) of each wall.
+pub fn contact_walls(flow: &Flow) -> Vec<(Vec3, Vec3)> {
+    let d = flow.tree.domain();
+    let lo = d.origin();
+    let len = d.lengths();
+    let mut out = Vec::new();
+    for (s, w) in flow.bc.sides.iter().enumerate() {
+        if matches!(w, Wall::NoSlip { .. } | Wall::FreeSlip) {
+            let a = s / 2;
+            let mut x = lo;
+            let mut n = [0.0; 3];
+            if s % 2 == 1 {
+                x[a] += len[a];
+                n[a] = -1.0;
+            } else {
+                n[a] = 1.0;
+            }
+            out.push((x, n));
+        }
+    }
+    out
+}
+
+/// Gap between a particle and a plane (point `x0`, inward normal `n`): the
+/// sphere's exact one, the lowest vertex's for a polyhedron.
+fn gap(p: &Particle, (x0, n): (Vec3, Vec3)) -> Real {
+    let dist = |x: Vec3| (0..3).map(|a| (x[a] - x0[a]) * n[a]).sum::<Real>();
+    if p.shape.is_sphere() {
+        return dist(p.centre) - p.radius;
+    }
+    p.surface_triangles()
+        .iter()
+        .flatten()
+        .map(|v| dist(*v))
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// Advance the free particles by `dt` under the step's multiplier force and torque.
+/// `before` are the fluid moments taken at the start of the step; returns those at
+/// the particles' new positions (the next step's `before`).
+#[allow(clippy::too_many_arguments)]
+pub fn advance_free(
+    comm: &Comm,
+    flow: &Flow,
+    particles: &mut [Particle],
+    before: &[(Vec3, Vec3)],
+    force: &[Vec3],
+    torque: &[Vec3],
+    dt: Real,
+    rho_f: Real,
+    gravity: Vec3,
+    contact: &WallContact,
+    h_surface: Real,
+) -> Vec<(Vec3, Vec3)> {
+    let walls = contact_walls(flow);
+    let mut next = Vec::with_capacity(particles.len());
+    for (i, p) in particles.iter_mut().enumerate() {
+        if p.motion != Motion::Free {
+            next.push(before[i]);
+            continue;
+        }
+        let (lin1, ang1) = fluid_moments(comm, flow, p);
+        let (lin0, ang0) = before[i];
+        let m = p.mass();
+        let buoyant = (p.density - rho_f) * p.volume();
+        // the force and torque held over the step
+        let f: Vec3 = std::array::from_fn(|c| {
+            force[i][c] + rho_f * (lin1[c] - lin0[c]) / dt + buoyant * gravity[c]
+        });
+        let t: Vec3 = std::array::from_fn(|c| torque[i][c] + rho_f * (ang1[c] - ang0[c]) / dt);
+        let ib = p.shape.inertia(p.radius, p.density);
+        // sub-cycles resolving a wall contact (20 per contact time)
+        let n_sub = if contact.contact_time > 0.0 {
+            ((20.0 * dt / contact.contact_time).ceil() as usize).max(1)
+        } else {
+            1
+        };
+        let ds = dt / n_sub as Real;
+        let e = contact.restitution.ln();
+        let tc = contact.contact_time;
+        let (k, gamma) = if tc > 0.0 {
+            (
+                m * (std::f64::consts::PI.powi(2) + e * e) / (tc * tc),
+                -2.0 * m * e / tc,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let range = contact.range_cells * h_surface;
+        for _ in 0..n_sub {
+            let mut fc = [0.0; 3];
+            let mut tcn = [0.0; 3];
+            if tc > 0.0 {
+                for &w in &walls {
+                    let overlap = range - gap(p, w);
+                    if overlap > 0.0 {
+                        let n = w.1;
+                        let vn: Real = (0..3).map(|a| p.velocity[a] * n[a]).sum();
+                        let fn_ = (k * overlap - gamma * vn).max(0.0);
+                        for a in 0..3 {
+                            fc[a] += fn_ * n[a];
+                        }
+                        if !p.shape.is_sphere() {
+                            // the force acts at the deepest vertex
+                            let lowest = p
+                                .surface_triangles()
+                                .iter()
+                                .flatten()
+                                .copied()
+                                .min_by(|a, b| {
+                                    let da: Real = (0..3).map(|c| (a[c] - w.0[c]) * n[c]).sum();
+                                    let db: Real = (0..3).map(|c| (b[c] - w.0[c]) * n[c]).sum();
+                                    da.total_cmp(&db)
+                                })
+                                .unwrap_or(p.centre);
+                            let arm =
+                                cross(sub(lowest, p.centre), [fn_ * n[0], fn_ * n[1], fn_ * n[2]]);
+                            for a in 0..3 {
+                                tcn[a] += arm[a];
+                            }
+                        }
+                    }
+                }
+            }
+            let v0 = p.velocity;
+            for a in 0..3 {
+                p.velocity[a] += ds * (f[a] + fc[a]) / m;
+                p.centre[a] += 0.5 * ds * (v0[a] + p.velocity[a]);
+            }
+            // L = R I_b Rᵀ ω, stepped by the torque
+            let q = p.orientation;
+            let lb = rotate_inv(q, p.omega);
+            let l = rotate(q, [ib[0] * lb[0], ib[1] * lb[1], ib[2] * lb[2]]);
+            let l1: Vec3 = std::array::from_fn(|a| l[a] + ds * (t[a] + tcn[a]));
+            let omega_at = |q: [Real; 4]| {
+                let b = rotate_inv(q, l1);
+                rotate(q, [b[0] / ib[0], b[1] / ib[1], b[2] / ib[2]])
+            };
+            if !p.shape.is_sphere() {
+                let w_mid = omega_at(q);
+                let phi: Vec3 = std::array::from_fn(|a| ds * 0.5 * (p.omega[a] + w_mid[a]));
+                p.orientation = turn(q, phi);
+            }
+            p.omega = omega_at(p.orientation);
+        }
+        next.push((lin1, ang1));
+    }
+    // the moments at the new positions, for the next step
+    for (i, p) in particles.iter().enumerate() {
+        if p.motion == Motion::Free {
+            next[i] = fluid_moments(comm, flow, p);
+        }
+    }
+    next
+}

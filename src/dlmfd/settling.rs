@@ -1,0 +1,229 @@
+//! The settling sphere of ten Cate et al. (2002, Phys. Fluids 14:4012;
+//! VALIDATION.md §2): a nylon sphere, d = 15 mm, ρ_p = 1120 kg/m³, released from
+//! rest in a closed 100 × 100 × 160 mm box of silicone oil (no-slip walls all
+//! round), its centre 127.5 mm above the floor; g = 9.81 m/s². Four oils, E1–E4
+//! (Re 1.5 to 32). The figure is the peak settling speed u_max against the table;
+//! the trajectory is followed to rest on the floor.
+//!
+//! The box is 5 × 5 × 8 roots of 20 mm. The sphere's surface sits at level L
+//! (h = 20 mm / 2^L: L = 3, 4, 5 give 6, 12, 24 cells per diameter, the study),
+//! graded coarsening away from it to `min_level` and the wavelet criterion for the
+//! wake, re-adapted every `adapt_every` steps so that the refined shell follows the
+//! sphere. Newton–Euler with Breugem's fluid-moment terms (`motion`); the floor
+//! contact is a spring–dashpot within one cell of the wall (Glowinski et al.
+//! 1999's safety zone). The contact parameters are ours, not ten Cate's (their
+//! lattice-Boltzmann runs used a lubrication model): u_max is reached ~6 d above
+//! the floor, before any contact.
+
+use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine, WallContact};
+use crate::flow::{AdaptParams, Boundaries, Flow, FlowParams, Wall};
+use crate::math::Real;
+use crate::octree::Domain;
+use crate::parallel::{Comm, Partition};
+use std::time::Instant;
+
+/// One of ten Cate's experiments: (name, ρ_f kg/m³, μ_f Pa s, u_max m/s), §2's table.
+pub const TEN_CATE: [(&str, Real, Real, Real); 4] = [
+    ("E1", 970.0, 0.373, 0.035986),
+    ("E2", 965.0, 0.212, 0.05718),
+    ("E3", 962.0, 0.113, 0.087269),
+    ("E4", 960.0, 0.058, 0.12224),
+];
+
+pub const D: Real = 0.015;
+pub const RHO_P: Real = 1120.0;
+pub const G: Real = 9.81;
+/// release height of the centre above the floor (m)
+pub const Z0: Real = 0.1275;
+const ROOT: Real = 0.02;
+const ROOTS: [u32; 3] = [5, 5, 8];
+
+/// One settling run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SettlingRun {
+    /// index into `TEN_CATE`
+    pub case: usize,
+    /// level of the surface shell (h = 20 mm / 2^level)
+    pub level: u8,
+    pub min_level: u8,
+    pub t_end: Real,
+    pub adapt_every: u64,
+    /// wavelet tolerance on the velocity, relative to the gravitational scale
+    pub wavelet: Real,
+    pub cfl: Real,
+    pub dlmfd: DlmfdParams,
+    /// stop once the sphere rests on the floor (speed below 1 % of its peak)
+    pub stop_at_rest: bool,
+}
+
+impl SettlingRun {
+    pub fn new(case: usize, level: u8) -> SettlingRun {
+        let mut dlmfd = DlmfdParams {
+            rho_f: TEN_CATE[case.min(3)].1,
+            gravity: [0.0, 0.0, -G],
+            ..DlmfdParams::default()
+        };
+        dlmfd.contact = WallContact {
+            contact_time: 0.02,
+            restitution: 0.5,
+            range_cells: 1.0,
+        };
+        SettlingRun {
+            case,
+            level,
+            min_level: 1,
+            t_end: 6.0,
+            adapt_every: 2,
+            wavelet: 0.01,
+            cfl: 0.5,
+            dlmfd,
+            stop_at_rest: true,
+        }
+    }
+
+    pub fn cells_per_d(&self) -> Real {
+        D / (ROOT / (1u32 << self.level) as Real)
+    }
+}
+
+/// What a run measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SettlingResult {
+    pub u_max: Real,
+    pub t_u_max: Real,
+    pub reference: Real,
+    pub cells: usize,
+    pub cells_max: usize,
+    pub steps: u64,
+    pub t: Real,
+    pub wall_s: Real,
+    pub us_per_cell_step: Real,
+    pub uzawa_per_step: Real,
+    pub dlmfd_share: Real,
+    /// the most ranks that owned cells of the sphere's constraint at one step
+    pub ranks_holding: usize,
+    /// final gap between the sphere and the floor (m)
+    pub gap: Real,
+    /// (t, centre height above the floor, vertical velocity) every step
+    pub history: Vec<(Real, Real, Real)>,
+}
+
+/// Gravitational velocity scale √((ρ_p/ρ_f − 1) g d).
+fn u_scale(rho_f: Real) -> Real {
+    ((RHO_P / rho_f - 1.0) * G * D).sqrt()
+}
+
+pub fn run(comm: &Comm, case: &SettlingRun) -> Result<SettlingResult, DlmfdError> {
+    if case.case >= TEN_CATE.len() {
+        return Err(DlmfdError::Param {
+            what: "ten Cate case index",
+            value: case.case as Real,
+            allowed: "0..=3 (E1..E4)",
+        });
+    }
+    let (_, rho_f, mu_f, reference) = TEN_CATE[case.case];
+    let t0 = Instant::now();
+    let domain = Domain::new(ROOTS, [0.0; 3], ROOT, [false; 3])?;
+    let lengths = domain.lengths();
+    let centre = [0.5 * lengths[0], 0.5 * lengths[1], Z0];
+    let particles = vec![Particle::sphere(D, RHO_P, centre, Motion::Free)];
+    super::coupling::check_particles(&domain, &particles)?;
+    let refine = SurfaceRefine {
+        max_level: case.level,
+        min_level: case.min_level,
+        shell: 3.0,
+        grading: 4.0,
+    };
+    if !(case.min_level <= case.level && case.level <= 8) {
+        return Err(DlmfdError::Param {
+            what: "surface level",
+            value: case.level as Real,
+            allowed: "min_level..=8",
+        });
+    }
+    let tree = refine.initial_tree(&domain, &particles);
+    let part = Partition::uniform(&tree, comm.size());
+    let bc = Boundaries::walls(&domain);
+    debug_assert!(bc.sides.iter().all(|w| matches!(w, Wall::NoSlip { .. })));
+    let us = u_scale(rho_f);
+    let h = ROOT / (1u32 << case.level) as Real;
+    let params = FlowParams {
+        nu: mu_f / rho_f,
+        cfl: case.cfl,
+        // the first steps, from rest: no faster than the gravitational scale allows
+        dt_max: case.cfl * h / us,
+        tolerance: 1e-6,
+        ..FlowParams::default()
+    };
+    let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;
+    let mut dl = Dlmfd::new(comm, &flow, particles, case.dlmfd.clone())?;
+    let adapt = AdaptParams {
+        tolerance: case.wavelet * us,
+        min_level: case.min_level,
+        max_level: refine.max_level,
+    };
+    let mut history = Vec::new();
+    let (mut cell_steps, mut cells_max, mut ranks_holding) = (0.0, flow.tree.len(), 0);
+    let mut step_wall = 0.0;
+    let (mut u_max, mut t_u_max) = (0.0, 0.0);
+    loop {
+        if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
+            let ps = dl.particles.clone();
+            let dom = domain.clone();
+            flow.adapt(comm, &adapt, |k| refine.target(&dom, &ps, k))?;
+            dl.refresh(comm, &flow)?;
+        }
+        let ts = Instant::now();
+        let st = dl.step(comm, &mut flow)?;
+        step_wall += ts.elapsed().as_secs_f64();
+        cell_steps += flow.tree.len() as Real;
+        cells_max = cells_max.max(flow.tree.len());
+        let holds = dl.constraint().owned.iter().any(|o| o.is_some())
+            || !dl.constraint().interior.is_empty();
+        ranks_holding = ranks_holding.max(comm.sum_u64(holds as u64) as usize);
+        let p = &dl.particles[0];
+        let (z, w) = (p.centre[2], p.velocity[2]);
+        history.push((flow.t, z, w));
+        if -w > u_max {
+            u_max = -w;
+            t_u_max = flow.t;
+        }
+        if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 10 == 0
+        {
+            eprintln!(
+                "step {} t {:.4} dt {:.2e} z {:.5} w {:.5} cells {} uzawa {} flow {:.3}s dlm {:.4}s",
+                dl.steps,
+                flow.t,
+                st.flow.dt,
+                z,
+                w,
+                flow.tree.len(),
+                st.uzawa.iterations,
+                st.flow_s,
+                st.dlmfd_s
+            );
+        }
+        let gap = z - 0.5 * D;
+        let at_rest = gap < 2.0 * h && w.abs() < 0.01 * u_max;
+        if flow.t >= case.t_end || (case.stop_at_rest && at_rest) {
+            break;
+        }
+    }
+    let gap = dl.particles[0].centre[2] - 0.5 * D;
+    Ok(SettlingResult {
+        u_max,
+        t_u_max,
+        reference,
+        cells: flow.tree.len(),
+        cells_max,
+        steps: dl.steps,
+        t: flow.t,
+        wall_s: t0.elapsed().as_secs_f64(),
+        us_per_cell_step: 1e6 * step_wall / cell_steps,
+        uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
+        dlmfd_share: dl.dlmfd_s / (dl.dlmfd_s + dl.flow_s),
+        ranks_holding,
+        gap,
+        history,
+    })
+}
