@@ -7,13 +7,19 @@
 //! d(I ω)/dt     = T_ib + ρ_f d/dt ∫_P r × u dV + T_c
 //! ```
 //!
-//! F_ib, T_ib are the multiplier sums of the step (`coupling`, −ρ_f Σ μ); the
-//! integrals of the fluid velocity over the particle, taken before and after the
-//! step at the same particle position, carry the momentum of the fluid inside it.
-//! Because the multipliers also force the interior cells, that momentum change is
-//! in F_ib too and the two cancel to round-off in steady motion: the scheme stays
-//! stable at density ratios near one, where the rigid-body approximation
-//! ρ_f V_p dU/dt of Uhlmann (2005) does not (ten Cate's spheres are at 1.16).
+//! F_ib, T_ib are the multiplier sums of the step (`coupling`, −ρ_f Σ μ). The
+//! fluid moments are integrals over the particle where it is at each time, I(t) =
+//! ∫_{V_p(t)} u(t) dV: at the start of the step over V_p(Xⁿ) on uⁿ, at its end over
+//! V_p(Xⁿ + Δt Uⁿ) on uⁿ⁺¹ (the predicted position). The momentum balance of the
+//! whole fluid, fictitious part included, makes F_hydro = F_ib + ρ_f dI/dt exact
+//! (Breugem 2012 eq. 11). Taking both integrals at one position is wrong for a
+//! moving body: the fluid the body sweeps over in a step is counted as an
+//! acceleration of its contents, −ρ_f A U² in magnitude (it made ten Cate's E4
+//! sphere settle 8 % too fast at 6 and 12 cells/D before this was corrected).
+//! Because the multipliers also force the interior cells, the rigid part of dI/dt
+//! is in F_ib too, with the opposite sign: the scheme stays stable at density
+//! ratios near one, where the rigid-body approximation ρ_f V_p dU/dt of Uhlmann
+//! (2005) does not (ten Cate's spheres are at 1.16).
 //! Gravity enters as the buoyant weight: the fluid carries no hydrostatic
 //! pressure. The cell volume fraction inside a particle is φ = clamp(½ − d/h, 0, 1)
 //! from the signed distance d of the cell centre (exact for a plane cut through
@@ -184,7 +190,16 @@ pub fn advance_free(
             next.push(before[i]);
             continue;
         }
-        let (lin1, ang1) = fluid_moments(comm, flow, p);
+        // ∫ u over the particle at the end of the step, at its position then
+        // (predicted: X + Δt U, q turned by Δt ω): the integral follows the body
+        let mut ahead = p.clone();
+        for a in 0..3 {
+            ahead.centre[a] += dt * p.velocity[a];
+        }
+        if !p.shape.is_sphere() {
+            ahead.orientation = turn(p.orientation, p.omega.map(|w| dt * w));
+        }
+        let (lin1, ang1) = fluid_moments(comm, flow, &ahead);
         let (lin0, ang0) = before[i];
         let m = p.mass();
         let buoyant = (p.density - rho_f) * p.volume();

@@ -21,4 +21,18 @@ mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate sphere-re20 --quick -
 echo "validate sphere-re20 --quick, 1 rank vs 2 ranks:"; paste "$tmp/one.txt" "$tmp/two.txt"
 [ "$(wc -l < "$tmp/one.txt")" -ge 2 ] || { echo "FAIL: no C_D printed"; exit 1; }
 diff "$tmp/one.txt" "$tmp/two.txt" || { echo "FAIL: C_D differs between 1 and 2 ranks"; exit 1; }
+# A free, settling sphere (ten Cate E4, --quick: 6 cells/D, the first 0.25 s of the
+# fall) whose refined shell holds most leaves, so that on 2 ranks both own cells of
+# its constraint (asserted: "ranks holding the sphere" = 2): the same u_max bits,
+# cells and steps on 1 and 2 ranks.
+settle() { python3 -c 'import sys, json
+d = json.load(sys.stdin)
+for f in d["figures"]:
+    if f["metric"] in ("u_max", "ranks holding the sphere", "final gap to the floor (m)"):
+        print(f["metric"], repr(f["value"]), f["cells"], f["steps"])'; }
+"$BIN" validate ten-cate-e4 --quick --json | settle > "$tmp/s1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate ten-cate-e4 --quick --json | settle > "$tmp/s2.txt"
+echo "validate ten-cate-e4 --quick, 1 rank vs 2 ranks:"; paste "$tmp/s1.txt" "$tmp/s2.txt"
+grep -q "^ranks holding the sphere 2.0 " "$tmp/s2.txt" || { echo "FAIL: the sphere does not straddle the two ranks"; exit 1; }
+diff <(grep -v "^ranks" "$tmp/s1.txt") <(grep -v "^ranks" "$tmp/s2.txt") || { echo "FAIL: the settling sphere differs between 1 and 2 ranks"; exit 1; }
 echo "dlmfd_ranks: ok"
