@@ -2,7 +2,8 @@
 # Runs the demo: set up, build in release, run cases/demo_flow.toml (a 3-D
 # Taylor–Green vortex on an adapting mesh) into out/demo, and say where the
 # output is: VTKHDF snapshots + .series for ParaView, the monitor CSV and a PNG
-# plot of the kinetic energy. Extra arguments go to `octograin run`
+# plot of the kinetic energy; then a coarse DLM/FD fixed sphere, printing its C_D
+# beside the reference. Extra arguments go to `octograin run`
 # (e.g. --no-progress, --json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,3 +26,10 @@ png=$(ls "$out"/*_energy.png 2>/dev/null | head -n 1 || true)
 if [ -n "$png" ]; then
   echo "the monitored kinetic energy against time: $PWD/$png"
 fi
+
+# The resolved-particle demo: a fixed sphere at Re 20 (DLM/FD, 8 cells per
+# diameter on an adapting mesh, about 10 s), its drag coefficient C_D printed
+# beside Clift's (VALIDATION.md §1).
+echo
+echo "DLM/FD fixed sphere, Re 20, 8 cells per diameter:"
+target/release/octograin validate sphere-re20-8 | grep -E "C_D|PASS|FAIL" || true
