@@ -43,6 +43,10 @@ pub struct DlmfdParams {
     pub exact_cells: bool,
     /// boundary points retracted inwards by this × the surface cell size
     pub retract: Real,
+    /// also impose the constraint inside the viscous solve (`Hooks::
+    /// accelerate_viscous`), so that the implicit viscous step does not diffuse
+    /// it away: the forcing after it then only corrects what remains
+    pub viscous_stage: bool,
     pub uzawa: UzawaParams,
     /// gravity acting on free particles (their buoyant weight, m/s²)
     pub gravity: Vec3,
@@ -60,6 +64,7 @@ impl Default for DlmfdParams {
             post: false,
             exact_cells: true,
             retract: 0.3,
+            viscous_stage: true,
             uzawa: UzawaParams::default(),
             gravity: [0.0; 3],
             contact: WallContact::default(),
@@ -158,6 +163,8 @@ pub struct Dlmfd {
     mu: [Vec<Real>; 3],
     /// the forcing stage's multipliers, one set per sweep (warm starts)
     mu_pre: Vec<[Vec<Real>; 3]>,
+    /// the same inside the viscous solve
+    mu_viscous: Vec<[Vec<Real>; 3]>,
     pub series: Vec<ForceRecord>,
     /// totals over the run
     pub flow_s: Real,
@@ -200,6 +207,7 @@ impl Dlmfd {
             constraint,
             mu: std::array::from_fn(|_| vec![0.0; np]),
             mu_pre: vec![std::array::from_fn(|_| vec![0.0; np]); sweeps],
+            mu_viscous: vec![std::array::from_fn(|_| vec![0.0; np]); sweeps],
             series: Vec::new(),
             flow_s: 0.0,
             dlmfd_s: 0.0,
@@ -232,6 +240,7 @@ impl Dlmfd {
         if np != old || self.moving() {
             self.mu = std::array::from_fn(|_| vec![0.0; np]);
             self.mu_pre = vec![std::array::from_fn(|_| vec![0.0; np]); self.params.sweeps];
+            self.mu_viscous = self.mu_pre.clone();
         }
         Ok(())
     }
@@ -262,6 +271,7 @@ impl Dlmfd {
                 b: &self.constraint,
                 particles: &self.particles,
                 mu: &mut self.mu_pre,
+                mu_viscous: &mut self.mu_viscous,
                 params: &self.params,
                 bc: flow.bc,
                 body: flow.params.body_force,
@@ -539,6 +549,8 @@ struct Forcing<'a> {
     b: &'a Constraint,
     particles: &'a [Particle],
     mu: &'a mut Vec<[Vec<Real>; 3]>,
+    /// the multipliers of the stage inside the viscous solve (`viscous`)
+    mu_viscous: &'a mut Vec<[Vec<Real>; 3]>,
     params: &'a DlmfdParams,
     bc: Boundaries,
     body: Vec3,
@@ -564,14 +576,43 @@ impl Hooks for Forcing<'_> {
         ac: &mut [Vec<Real>; 3],
     ) {
         let t0 = Instant::now();
-        if let Err(e) = self.sweeps(mesh, dt, u, p, af, ac) {
+        if let Err(e) = self.sweeps(mesh, dt, u, p, af, ac, false) {
             self.error = Some(e);
+        }
+        self.wall_s += t0.elapsed().as_secs_f64();
+    }
+
+    fn accelerate_viscous(
+        &mut self,
+        mesh: &FlowMesh,
+        _t: Real,
+        dt: Real,
+        u: &[Vec<Real>; 3],
+        p: &[Real],
+        ac: &mut [Vec<Real>; 3],
+    ) {
+        if !self.params.viscous_stage || self.error.is_some() {
+            return;
+        }
+        let t0 = Instant::now();
+        let mut af = vec![0.0; mesh.faces.len()];
+        let mut ac_faces: [Vec<Real>; 3] = std::array::from_fn(|_| vec![0.0; mesh.n_own()]);
+        match self.sweeps(mesh, dt, u, p, &mut af, &mut ac_faces, true) {
+            Ok(f) => {
+                for c in 0..3 {
+                    ac[c].copy_from_slice(&f[c]);
+                }
+            }
+            Err(e) => self.error = Some(e),
         }
         self.wall_s += t0.elapsed().as_secs_f64();
     }
 }
 
 impl Forcing<'_> {
+    /// The sweeps on the cell velocity `u`; returns the total cell forcing.
+    /// `viscous`: the stage inside the viscous solve (its own warm starts).
+    #[allow(clippy::too_many_arguments)]
     fn sweeps(
         &mut self,
         mesh: &FlowMesh,
@@ -580,12 +621,10 @@ impl Forcing<'_> {
         p: &[Real],
         af: &mut [Real],
         ac: &mut [Vec<Real>; 3],
-    ) -> Result<(), DlmfdError> {
-        let exact = self.params.exact_cells;
-        let mut ftot: [Vec<Real>; 3] = std::array::from_fn(|_| Vec::new());
-        if exact {
-            ftot = std::array::from_fn(|_| vec![0.0; mesh.n_own()]);
-        }
+        viscous: bool,
+    ) -> Result<[Vec<Real>; 3], DlmfdError> {
+        let exact = self.params.exact_cells || viscous;
+        let mut ftot: [Vec<Real>; 3] = std::array::from_fn(|_| vec![0.0; mesh.n_own()]);
         let b = self.b;
         let comm = self.comm;
         let n = mesh.n_own();
@@ -626,7 +665,12 @@ impl Forcing<'_> {
         });
         let n_int = b.interior.len();
         let mut ca_prev: [Vec<Real>; 3] = std::array::from_fn(|_| vec![0.0; n]);
-        for sweep in 0..self.mu.len() {
+        let n_sweeps = if viscous {
+            self.mu_viscous.len()
+        } else {
+            self.mu.len()
+        };
+        for sweep in 0..n_sweeps {
             let mine: Vec<Real> = b
                 .owned
                 .iter()
@@ -637,7 +681,11 @@ impl Forcing<'_> {
             let ug0: [Vec<Real>; 3] =
                 std::array::from_fn(|c| all.chunks(3).map(|x| x[c]).collect());
             let mut ug = ug0.clone();
-            let mu = &mut self.mu[sweep];
+            let mu = if viscous {
+                &mut self.mu_viscous[sweep]
+            } else {
+                &mut self.mu[sweep]
+            };
             let uz = solve_boundary(b, dt, &mut ug, &target, mu, &self.params.uzawa);
             if !uz.converged {
                 return Err(DlmfdError::NoConvergence {
@@ -699,7 +747,11 @@ impl Forcing<'_> {
             }
             // the force and torque of this sweep: −ρ_f Σ μ, −ρ_f Σ r × μ
             let rho = self.params.rho_f;
-            let mu = &self.mu[sweep];
+            let mu = if viscous {
+                &self.mu_viscous[sweep]
+            } else {
+                &self.mu[sweep]
+            };
             for k in 0..np {
                 let s = b.points[k];
                 let m = [mu[0][k], mu[1][k], mu[2][k]];
@@ -740,6 +792,6 @@ impl Forcing<'_> {
                 }
             }
         }
-        Ok(())
+        Ok(ftot)
     }
 }

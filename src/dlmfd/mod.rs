@@ -38,6 +38,16 @@
 //! C_D (it is the only one we ran). Without it the forcing stage gives C_D +12.7 %
 //! at 8 cells/D, +7.3 % at 16 (Re 20).
 //!
+//! The constraint is imposed twice in a step: first inside the viscous solve
+//! (`Hooks::accelerate_viscous`: the Uzawa problem on the explicit estimate
+//! u* + ν Δt ∇²uⁿ, its cell forcing added to the Crank–Nicolson right-hand side),
+//! then as above on u**, which only corrects what the implicit step left. Forcing
+//! only after an implicit viscous step lets that step diffuse the constraint
+//! away, an error of order ν Δt/h² that does not fall as the mesh is refined at a
+//! fixed CFL number: with it alone the fixed sphere at Re 20 gave C_D −1.9 % at
+//! both 8 and 16 cells/D in the wide box, −0.6 % at 8 cells/D with Δt cut to
+//! 0.1 h²/ν, and −0.45 % at the CFL step with the viscous stage.
+//!
 //! Tried and not kept: the ghost-cell form (`DlmfdParams::ghost`: only inner
 //! cells forced) over-forces (C_D +92 % at Re 20, 8 cells/D): with points 2h
 //! apart the minimum-norm ghost values are not a local extrapolation. Cells taking
@@ -49,7 +59,8 @@
 //! Files, one concern each: `particle` (the rigid body), `points` (boundary points),
 //! `stencil` (the operator B and its transpose), `uzawa` (the constraint solve),
 //! `refine` (surface-following levels), `coupling` (the step and the forces),
-//! `sphere` (the fixed-sphere validation).
+//! `motion` (Newton–Euler of free particles, wall contacts), `sphere` and
+//! `settling` (the fixed-sphere and ten Cate validations).
 
 pub mod coupling;
 pub mod error;

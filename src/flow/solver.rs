@@ -15,6 +15,8 @@
 //! 4. `advect`: u* = uⁿ − dt ∇·(u_f ⊗ u_face), face states again by BCG;
 //! 5. `viscous`: Crank–Nicolson, (1 − ν dt/2 ∇²) u** = u* + dt g + ν dt/2 ∇²uⁿ − dt g
 //!    through the multigrid Helmholtz solver (second order in time);
+//!    (a coupling may add cell accelerations to its right-hand side: the hook
+//!    `Hooks::accelerate_viscous`, given the explicit estimate of u**);
 //! 6. `accelerate` (hook): body force and coupling forces on the faces;
 //! 7. `project`: exact projection of the face velocities interpolated from u**; the
 //!    cell velocity takes the cell average of the face pressure acceleration
@@ -173,6 +175,25 @@ pub trait Hooks {
         _ac: &mut [Vec<Real>; 3],
     ) {
         self.accelerate(mesh, t, dt, af, abf)
+    }
+
+    /// Cell accelerations `ac` (owned cells, zero on entry) to take into the
+    /// viscous solve's right-hand side, given `u`, the explicit estimate of u**
+    /// (u* + ν dt ∇²uⁿ, owned cells) and the old pressure `p`. A constraint
+    /// imposed only after an implicit viscous step is diffused away by it within
+    /// the step, an error of order ν dt/h² at the constrained cells; imposed here
+    /// it is diffused with the rest, and `accelerate_predicted` only corrects what
+    /// remains. Called only when ν > 0. Default: none.
+    #[allow(clippy::too_many_arguments)]
+    fn accelerate_viscous(
+        &mut self,
+        _mesh: &FlowMesh,
+        _t: Real,
+        _dt: Real,
+        _u: &[Vec<Real>; 3],
+        _p: &[Real],
+        _ac: &mut [Vec<Real>; 3],
+    ) {
     }
 }
 
@@ -618,6 +639,23 @@ impl Flow {
             let mut cycles = 0;
             let (step, time) = (self.step, self.t);
             let res: Result<(), FlowError> = stages.time("viscous", || {
+                let mut lus: [Vec<Real>; 3] = Default::default();
+                for (c, lu) in lus.iter_mut().enumerate() {
+                    let bc = self.bc;
+                    let tree = &self.tree;
+                    let value = move |x: Vec3| bc.velocity_at(side_at(tree, x), c, x).1;
+                    let mg = &mut self.solvers[self.velocity[c]].1;
+                    mg.set_lambda(-1.0 / a);
+                    mg.set_boundary_values(Some(&value));
+                    *lu = mg.apply_laplacian(comm, &self.u[c][..n]);
+                }
+                // the hooks' accelerations inside the viscous solve, from the
+                // explicit estimate u* + ν dt ∇²uⁿ
+                let explicit: [Vec<Real>; 3] = std::array::from_fn(|c| {
+                    (0..n).map(|i| uss[c][i] + 2.0 * a * lus[c][i]).collect()
+                });
+                let mut av: [Vec<Real>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+                hooks.accelerate_viscous(&self.mesh, self.t, dt, &explicit, &self.p, &mut av);
                 for c in 0..3 {
                     let bc = self.bc;
                     let tree = &self.tree;
@@ -625,11 +663,13 @@ impl Flow {
                     let mg = &mut self.solvers[self.velocity[c]].1;
                     mg.set_lambda(-1.0 / a);
                     mg.set_boundary_values(Some(&value));
-                    let lu = mg.apply_laplacian(comm, &self.u[c][..n]);
+                    let lu = &lus[c];
                     let f: Vec<Real> = (0..n)
-                        .map(|i| -(uss[c][i] + dt * self.g[c][i]) / a - lu[i])
+                        .map(|i| -(uss[c][i] + dt * (self.g[c][i] + av[c][i])) / a - lu[i])
                         .collect();
-                    let mut x: Vec<Real> = (0..n).map(|i| uss[c][i] + dt * self.g[c][i]).collect();
+                    let mut x: Vec<Real> = (0..n)
+                        .map(|i| uss[c][i] + dt * (self.g[c][i] + av[c][i]))
+                        .collect();
                     let st = mg.solve(comm, &f, &mut x).map_err(|e| FlowError::Solver {
                         step,
                         time,
