@@ -63,6 +63,7 @@
 //! `settling` (the fixed-sphere and ten Cate validations).
 
 pub mod coupling;
+pub mod cubic;
 pub mod error;
 pub mod motion;
 pub mod particle;

@@ -34,6 +34,10 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
+    ("cubic-array", "DLM/FD Stokes flow through a simple cubic array (one sphere, periodic cell), c = 0.027, 0.064, 0.125, surface levels 4/5/6: K within 3 % of Zick & Homsy 1982 on the finest"),
+    ("cubic-array-4", "the cubic array on surface level 4 only (6-10 cells per D)"),
+    ("cubic-array-5", "the cubic array on surface level 5 only (12-20 cells per D)"),
+    ("cubic-array-6", "the cubic array on surface level 6 only (24-40 cells per D)"),
     ("ten-cate-e1", "DLM/FD settling sphere in a closed box, ten Cate et al. 2002 E1 (Re 1.5), 6/12/24 cells per D: u_max within 3 % on the finest; trajectory to rest (CSV + PNG with --out)"),
     ("ten-cate-e2", "DLM/FD settling sphere, ten Cate E2 (Re 4.1), 6/12/24 cells per D: u_max within 3 % on the finest"),
     ("ten-cate-e3", "DLM/FD settling sphere, ten Cate E3 (Re 11.6), 6/12/24 cells per D: u_max within 3 % on the finest"),
@@ -89,6 +93,9 @@ fn figure(
 }
 
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
+    if let Some(rest) = name.strip_prefix("cubic-array") {
+        return cubic_array(comm, name, rest, quick);
+    }
     if let Some(rest) = name.strip_prefix("ten-cate-") {
         return ten_cate(comm, name, rest, quick, out);
     }
@@ -340,6 +347,78 @@ fn ten_cate(
             value: Real::NAN,
             allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
         })?;
+    }
+    Ok(Report {
+        name: name.into(),
+        pass: figures.iter().all(|f| f.pass),
+        figures,
+    })
+}
+
+/// `cubic-array` (surface levels 4, 5, 6) or `cubic-array-L`; `--quick`: c = 0.064
+/// on level 4, no gate.
+fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Report, DlmfdError> {
+    use super::cubic::{run as cubic, CubicRun, ZICK_HOMSY};
+    let levels: Vec<u8> = match (rest, quick) {
+        ("", true) => vec![4],
+        ("", false) => vec![4, 5, 6],
+        (l, _) => vec![l
+            .strip_prefix('-')
+            .and_then(|l| l.parse::<u8>().ok())
+            .filter(|l| (4..=7).contains(l))
+            .ok_or(DlmfdError::Param {
+                what: "cubic-array level",
+                value: Real::NAN,
+                allowed: "cubic-array, or cubic-array-L with L = 4..=7",
+            })?],
+    };
+    let fractions: Vec<(Real, Real)> = if quick {
+        vec![ZICK_HOMSY[1]]
+    } else {
+        ZICK_HOMSY.to_vec()
+    };
+    let source = "VALIDATION.md §3: Zick & Homsy 1982, Table 2";
+    let mut figures = Vec::new();
+    for (i, &level) in levels.iter().enumerate() {
+        for &(c, k_ref) in &fractions {
+            let r = cubic(comm, &CubicRun::new(c, level))?;
+            let tag = format!("{name} c {c} {:.1} cells/D", r.cells_per_d);
+            let gate = if i == levels.len() - 1 && !quick && rest.is_empty() {
+                0.03
+            } else {
+                Real::INFINITY
+            };
+            figures.push(figure(
+                tag.clone(),
+                "K",
+                r.k,
+                k_ref,
+                gate,
+                source,
+                r.cells,
+                r.steps,
+                r.wall_s,
+            ));
+            let info = |metric: &str, v: Real| {
+                figure(
+                    tag.clone(),
+                    metric,
+                    v,
+                    0.0,
+                    Real::INFINITY,
+                    "reported",
+                    r.cells,
+                    r.steps,
+                    r.wall_s,
+                )
+            };
+            figures.push(info(
+                "multiplier force / driving force",
+                r.force / r.driving,
+            ));
+            figures.push(info("Reynolds number U 2a/nu", r.reynolds));
+            figures.push(info("uzawa iterations per step", r.uzawa_per_step));
+        }
     }
     Ok(Report {
         name: name.into(),

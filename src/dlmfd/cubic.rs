@@ -1,0 +1,152 @@
+//! Stokes flow through a simple cubic array of spheres (Zick & Homsy 1982, JFM
+//! 115:13; VALIDATION.md §3): one fixed sphere of radius a at the centre of a
+//! periodic unit cell of side L, solid fraction c = 4πa³/(3L³), the fluid driven by
+//! a uniform body force f (the mean pressure gradient). In steady state the force
+//! on the sphere balances the driving force on the cell, F = ρ f L³ (our F is the
+//! multiplier sum, reported beside it), and with U the superficial velocity (the
+//! mean of u over the whole cell, the sphere included)
+//!
+//!   K = F / (6 π μ a U),
+//!
+//! against Zick & Homsy's Table 2: K = 2.008, 2.810, 4.292 at c = 0.027, 0.064,
+//! 0.125. Units: L = 1, ν = 1, ρ = 1, f = 0.1, so that Re = U 2a/ν ≈ 0.01 (Stokes
+//! flow). The mesh is static: the surface shell at level `level`, graded to
+//! `level − 2`. The run stops when U has changed by less than `steady`
+//! (relative) over 0.01 time units (the slowest viscous mode of the cell decays
+//! as e^{−4π²νt/L²}, 0.025 time units).
+
+use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
+use crate::flow::{Boundaries, Flow, FlowParams};
+use crate::math::Real;
+use crate::octree::Domain;
+use crate::parallel::{reduce, Comm, Partition};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// Zick & Homsy 1982, Table 2: (c, K).
+pub const ZICK_HOMSY: [(Real, Real); 3] = [(0.027, 2.008), (0.064, 2.810), (0.125, 4.292)];
+
+/// One cubic-array run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CubicRun {
+    pub c: Real,
+    /// level of the surface shell (h = L / 2^level)
+    pub level: u8,
+    pub dt: Real,
+    pub t_end: Real,
+    pub steady: Real,
+    pub dlmfd: DlmfdParams,
+}
+
+impl CubicRun {
+    pub fn new(c: Real, level: u8) -> CubicRun {
+        CubicRun {
+            c,
+            level,
+            dt: 2.5e-3,
+            t_end: 1.0,
+            steady: 1e-5,
+            dlmfd: DlmfdParams::default(),
+        }
+    }
+
+    pub fn radius(&self) -> Real {
+        (3.0 * self.c / (4.0 * PI)).cbrt()
+    }
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CubicResult {
+    pub k: Real,
+    /// the multiplier force against the driving force f L³
+    pub force: Real,
+    pub driving: Real,
+    pub superficial_velocity: Real,
+    pub reynolds: Real,
+    pub cells_per_d: Real,
+    pub cells: usize,
+    pub steps: u64,
+    pub t: Real,
+    pub wall_s: Real,
+    pub uzawa_per_step: Real,
+}
+
+pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
+    if !(case.c > 0.0 && case.c < PI / 6.0) {
+        return Err(DlmfdError::Param {
+            what: "solid fraction of the cubic array",
+            value: case.c,
+            allowed: "(0, π/6) (π/6: touching spheres)",
+        });
+    }
+    if !(3..=8).contains(&case.level) {
+        return Err(DlmfdError::Param {
+            what: "surface level of the cubic array",
+            value: case.level as Real,
+            allowed: "3..=8",
+        });
+    }
+    let t0 = Instant::now();
+    let (nu, f) = (1.0, 0.1);
+    let a = case.radius();
+    let domain = Domain::new([1, 1, 1], [0.0; 3], 1.0, [true; 3])?;
+    let particles = vec![Particle::sphere(2.0 * a, 1.0, [0.5; 3], Motion::Fixed)];
+    super::coupling::check_particles(&domain, &particles)?;
+    let refine = SurfaceRefine {
+        max_level: case.level,
+        min_level: case.level - 2,
+        shell: 3.0,
+        grading: 4.0,
+    };
+    let tree = refine.initial_tree(&domain, &particles);
+    let part = Partition::uniform(&tree, comm.size());
+    let bc = Boundaries::walls(&domain);
+    let params = FlowParams {
+        nu,
+        fixed_dt: Some(case.dt),
+        body_force: [f, 0.0, 0.0],
+        tolerance: 1e-8,
+        ..FlowParams::default()
+    };
+    let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;
+    let mut dl = Dlmfd::new(comm, &flow, particles, case.dlmfd.clone())?;
+    let superficial = |flow: &Flow| {
+        let m = &flow.mesh;
+        reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i])
+    };
+    let mut history: Vec<(Real, Real)> = Vec::new();
+    loop {
+        dl.step(comm, &mut flow)?;
+        let u = superficial(&flow);
+        history.push((flow.t, u));
+        if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 10 == 0
+        {
+            let fx = dl.series.last().map_or(0.0, |r| r.force[0]);
+            eprintln!("step {} t {:.4} U {:.6e} F {:.6e}", dl.steps, flow.t, u, fx);
+        }
+        if flow.t >= case.t_end {
+            break;
+        }
+        if let Some(back) = history.iter().rev().find(|h| h.0 <= flow.t - 0.01) {
+            if ((u - back.1) / u).abs() < case.steady {
+                break;
+            }
+        }
+    }
+    let u = history.last().expect("one step at least").1;
+    let force = dl.series.last().expect("one record per step").force[0];
+    let driving = f * domain.volume();
+    Ok(CubicResult {
+        k: driving / (6.0 * PI * nu * a * u),
+        force,
+        driving,
+        superficial_velocity: u,
+        reynolds: u * 2.0 * a / nu,
+        cells_per_d: 2.0 * a * (1u32 << case.level) as Real,
+        cells: flow.tree.len(),
+        steps: dl.steps,
+        t: flow.t,
+        wall_s: t0.elapsed().as_secs_f64(),
+        uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
+    })
+}
