@@ -15,6 +15,7 @@
 //! (relative) over 0.01 time units (the slowest viscous mode of the cell decays
 //! as e^{−4π²νt/L²}, 0.025 time units).
 
+use super::points::partition_weight;
 use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
 use crate::flow::{Boundaries, Flow, FlowParams};
 use crate::math::Real;
@@ -99,7 +100,10 @@ pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
         grading: 4.0,
     };
     let tree = refine.initial_tree(&domain, &particles);
-    let part = Partition::uniform(&tree, comm.size());
+    let alpha = case.dlmfd.alpha;
+    let part = Partition::by_weight(&tree, comm.size(), |i| {
+        partition_weight(&domain, &particles, alpha, tree.key(i))
+    });
     let bc = Boundaries::walls(&domain);
     let params = FlowParams {
         nu,

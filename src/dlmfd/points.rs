@@ -9,6 +9,7 @@
 
 use super::particle::Particle;
 use crate::math::{Real, Vec3};
+use crate::octree::{Domain, Key};
 
 /// A multiplier point on a surface.
 #[derive(Clone, Copy, Debug)]
@@ -101,4 +102,29 @@ mod tests {
         }
         assert!(faces.iter().all(|&n| n >= 100), "{faces:?}");
     }
+}
+
+/// Partition weight of leaf `k`: 1 for the cell plus the multiplier points it
+/// carries (p4est's "1 + particles"): one interior point when its centre is inside
+/// a particle, and the boundary points of a cell the surface cuts, (h/(αh))² =
+/// 1/α² of them (the surface area in the cell over the point spacing squared).
+/// An estimate from the geometry alone, so the same before and after an adapt.
+pub fn partition_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
+    let x = domain.cell_centre(k);
+    let h = domain.cell_size(k.level());
+    let mut w = 1.0;
+    for p in particles {
+        let r = super::particle::norm(super::particle::sub(x, p.centre));
+        if r - p.bounding_radius() > h {
+            continue;
+        }
+        let d = p.signed_distance(x);
+        if d < 0.0 {
+            w += 1.0;
+        }
+        if d.abs() < 0.5 * 3f64.sqrt() * h {
+            w += 1.0 / (alpha * alpha);
+        }
+    }
+    w
 }

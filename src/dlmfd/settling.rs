@@ -15,6 +15,7 @@
 //! lattice-Boltzmann runs used a lubrication model): u_max is reached ~6 d above
 //! the floor, before any contact.
 
+use super::points::partition_weight;
 use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine, WallContact};
 use crate::flow::{AdaptParams, Boundaries, Flow, FlowParams, Wall};
 use crate::math::Real;
@@ -142,7 +143,10 @@ pub fn run(comm: &Comm, case: &SettlingRun) -> Result<SettlingResult, DlmfdError
         });
     }
     let tree = refine.initial_tree(&domain, &particles);
-    let part = Partition::uniform(&tree, comm.size());
+    let alpha = case.dlmfd.alpha;
+    let part = Partition::by_weight(&tree, comm.size(), |i| {
+        partition_weight(&domain, &particles, alpha, tree.key(i))
+    });
     let bc = Boundaries::walls(&domain);
     debug_assert!(bc.sides.iter().all(|w| matches!(w, Wall::NoSlip { .. })));
     let us = u_scale(rho_f);
@@ -170,7 +174,12 @@ pub fn run(comm: &Comm, case: &SettlingRun) -> Result<SettlingResult, DlmfdError
         if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
             let ps = dl.particles.clone();
             let dom = domain.clone();
-            flow.adapt(comm, &adapt, |k| refine.target(&dom, &ps, k))?;
+            flow.adapt_weighted(
+                comm,
+                &adapt,
+                |k| refine.target(&dom, &ps, k),
+                |k| partition_weight(&dom, &ps, alpha, k),
+            )?;
             dl.refresh(comm, &flow)?;
         }
         let ts = Instant::now();

@@ -19,6 +19,7 @@
 //! than `steady` (relative) over one time unit D/U, or at `t_end`; for unsteady
 //! flow (Re 300) C_D is the mean over the last `average` time units.
 
+use super::points::partition_weight;
 use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
 use crate::flow::{AdaptParams, Boundaries, Flow, FlowParams, Wall};
 use crate::math::Real;
@@ -133,7 +134,10 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
     super::coupling::check_particles(&domain, &particles)?;
     let refine = SurfaceRefine::for_diameter(&domain, d, case.cells_per_d, case.min_level)?;
     let tree = refine.initial_tree(&domain, &particles);
-    let part = Partition::uniform(&tree, comm.size());
+    let alpha = case.dlmfd.alpha;
+    let part = Partition::by_weight(&tree, comm.size(), |i| {
+        partition_weight(&domain, &particles, alpha, tree.key(i))
+    });
     let mut bc = Boundaries::walls(&domain);
     bc.sides = [
         Wall::Inlet {
@@ -167,7 +171,12 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
         if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
             let ps = dl.particles.clone();
             let dom = domain.clone();
-            flow.adapt(comm, &adapt, |k| refine.target(&dom, &ps, k))?;
+            flow.adapt_weighted(
+                comm,
+                &adapt,
+                |k| refine.target(&dom, &ps, k),
+                |k| partition_weight(&dom, &ps, alpha, k),
+            )?;
             dl.refresh(comm, &flow)?;
         }
         let ts = Instant::now();

@@ -12,7 +12,7 @@ use super::solver::{Flow, FlowError};
 use crate::math::Real;
 use crate::octree::refine::LevelBounds;
 use crate::octree::{Key, Mark};
-use crate::parallel::adapt::adapt_fields;
+use crate::parallel::adapt::adapt_fields_with;
 use crate::parallel::Comm;
 use rayon::prelude::*;
 
@@ -66,6 +66,17 @@ impl Flow {
         params: &AdaptParams,
         target: T,
     ) -> Result<Option<AdaptStats>, FlowError> {
+        self.adapt_weighted(comm, params, target, |_| 1.0)
+    }
+
+    /// `adapt`, repartitioning by `weight(key)` per new leaf (1: by cells).
+    pub fn adapt_weighted<T: Fn(Key) -> Option<u8> + Sync, W: Fn(Key) -> Real>(
+        &mut self,
+        comm: &Comm,
+        params: &AdaptParams,
+        target: T,
+        weight: W,
+    ) -> Result<Option<AdaptStats>, FlowError> {
         let n = self.n_own();
         let w = wavelet(&self.mesh, &self.u);
         let own: Vec<u8> = (0..n)
@@ -107,7 +118,7 @@ impl Flow {
             min: params.min_level,
             max: params.max_level,
         };
-        let Some(remap) = adapt_fields(
+        let Some(remap) = adapt_fields_with(
             comm,
             &mut self.tree,
             &mut self.part,
@@ -115,7 +126,7 @@ impl Flow {
             &marks,
             bounds,
             &mut fields,
-            |_| 1.0,
+            |t, i| weight(t.key(i)),
         ) else {
             return Ok(None);
         };

@@ -15,7 +15,33 @@ use crate::octree::{Mark, Tree};
 /// Adapt `tree` by `marks` (one per leaf, the same on every rank) and carry the
 /// owned `fields`; repartition by `weight` (per new leaf). Returns the remap, or
 /// None when the tree did not change (fields and partition untouched).
+#[allow(clippy::too_many_arguments)]
 pub fn adapt_fields<W: Fn(usize) -> f64>(
+    comm: &Comm,
+    tree: &mut Tree,
+    part: &mut Partition,
+    ghost_depth: usize,
+    marks: &[Mark],
+    bounds: LevelBounds,
+    fields: &mut [Vec<f64>],
+    weight: W,
+) -> Option<Remap> {
+    adapt_fields_with(
+        comm,
+        tree,
+        part,
+        ghost_depth,
+        marks,
+        bounds,
+        fields,
+        |_, i| weight(i),
+    )
+}
+
+/// `adapt_fields` with the weight given the new tree and a leaf index of it (a
+/// weight by the leaf's key or position: the particle models' multiplier points).
+#[allow(clippy::too_many_arguments)]
+pub fn adapt_fields_with<W: Fn(&Tree, usize) -> f64>(
     comm: &Comm,
     tree: &mut Tree,
     part: &mut Partition,
@@ -41,7 +67,7 @@ pub fn adapt_fields<W: Fn(usize) -> f64>(
         return None;
     }
     let (lo, hi) = part.range(tree.leaves(), comm.rank());
-    let new_part = Partition::by_weight(tree, comm.size(), weight);
+    let new_part = Partition::by_weight(tree, comm.size(), |i| weight(tree, i));
     for (f, local) in fields.iter_mut().zip(&locals) {
         let read = |g: usize| {
             local[layout
