@@ -113,6 +113,8 @@ pub struct SphereResult {
     pub uzawa_per_step: Real,
     pub dlmfd_share: Real,
     pub boundary_points: usize,
+    /// cells of a uniform mesh at the surface cell size over the whole box
+    pub uniform_cells: Real,
     /// (t, C_D) every step
     pub history: Vec<(Real, Real)>,
 }
@@ -232,6 +234,7 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
         uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
         dlmfd_share: dl.dlmfd_s / (dl.dlmfd_s + dl.flow_s),
         boundary_points,
+        uniform_cells: domain.volume() / domain.cell_size(refine.max_level).powi(3),
         history,
     })
 }

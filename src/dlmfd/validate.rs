@@ -22,6 +22,8 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re20", "DLM/FD fixed sphere, Re 20, 8/16/32 cells per D: C_D within 2 % of Clift (2.715) on the finest"),
     ("sphere-re100", "DLM/FD fixed sphere, Re 100, 8/16/32 cells per D: C_D within 2 % of Clift (1.087) on the finest"),
     ("sphere-re300", "DLM/FD fixed sphere, Re 300 (unsteady), 8/16/32 cells per D: mean C_D within 2 % of 0.656 (Johnson & Patel)"),
+    ("sphere-re500", "DLM/FD fixed sphere, Re 500 (unsteady), 8/16/32 cells per D, wide box: mean C_D within 5 % of 0.55; cells against a uniform mesh of the surface resolution"),
+    ("sphere-re1000", "DLM/FD fixed sphere, Re 1000 (unsteady), 8/16/32 cells per D, wide box: mean C_D within 5 % of 0.47; cells against a uniform mesh of the surface resolution"),
     ("sphere-re20-8", "DLM/FD fixed sphere, Re 20, 8 cells per D only, Gerris box: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
     ("sphere-re20-16", "DLM/FD fixed sphere, Re 20, 16 cells per D only, Gerris box: C_D within 3 % of Clift"),
     ("sphere-re20-32", "DLM/FD fixed sphere, Re 20, 32 cells per D only, Gerris box: C_D within 2 % of Clift"),
@@ -34,6 +36,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
+    ("sphere-drag-curve", "DLM/FD fixed sphere in the wide box at Re 10, 20, 50, 100, 200, 16 cells per D (--quick: 8): C_D against Clift at each, reported; --out DIR writes the PNG of C_D against Re with the Clift curve"),
     ("cubic-array", "DLM/FD Stokes flow through a simple cubic array (one sphere, periodic cell), c = 0.027, 0.064, 0.125, surface levels 4/5/6: K within 3 % of Zick & Homsy 1982 on the finest"),
     ("cubic-array-4", "the cubic array on surface level 4 only (6-10 cells per D)"),
     ("cubic-array-5", "the cubic array on surface level 5 only (12-20 cells per D)"),
@@ -93,6 +96,9 @@ fn figure(
 }
 
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
+    if name == "sphere-drag-curve" {
+        return drag_curve(comm, name, quick, out);
+    }
     if let Some(rest) = name.strip_prefix("cubic-array") {
         return cubic_array(comm, name, rest, quick);
     }
@@ -122,6 +128,8 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
         "20" => 20.0,
         "100" => 100.0,
         "300" => 300.0,
+        "500" => 500.0,
+        "1000" => 1000.0,
         _ => return Err(bad()),
     };
     let (resolutions, gate): (Vec<u32>, Real) = match (single, quick) {
@@ -129,10 +137,17 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
         (None, true) => (vec![4, 8], 0.10),
         (None, false) => (vec![8, 16, 32], 0.02),
     };
+    // the high-Re gate: 5 % of the [~] values
+    let gate = if re >= 500.0 { gate.max(0.05) } else { gate };
     let (reference, source) = if re == 300.0 {
         (
             0.656,
             "VALIDATION.md §1: mean C_D at Re 300, Johnson & Patel 1999",
+        )
+    } else if re >= 500.0 {
+        (
+            if re == 500.0 { 0.55 } else { 0.47 },
+            "VALIDATION.md §1: C_D(500) ≈ 0.55, C_D(1000) ≈ 0.47 [~]",
         )
     } else {
         (
@@ -184,6 +199,10 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
             )
         };
         figures.push(info("max cells", r.cells_max as Real));
+        figures.push(info(
+            "uniform-mesh cells at the surface resolution / max cells",
+            r.uniform_cells / r.cells_max as Real,
+        ));
         figures.push(info("uzawa iterations per step", r.uzawa_per_step));
         figures.push(info("DLM/FD share of step time", r.dlmfd_share));
         figures.push(info("us per cell per step", r.us_per_cell_step));
@@ -419,6 +438,81 @@ fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repor
             figures.push(info("Reynolds number U 2a/nu", r.reynolds));
             figures.push(info("uzawa iterations per step", r.uzawa_per_step));
         }
+    }
+    Ok(Report {
+        name: name.into(),
+        pass: figures.iter().all(|f| f.pass),
+        figures,
+    })
+}
+
+/// `sphere-drag-curve`: C_D at Re 10..200 beside Clift's curve (reported, no gate:
+/// the gated figures are the studies'); the PNG with `--out`.
+fn drag_curve(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    out: Option<&Path>,
+) -> Result<Report, DlmfdError> {
+    let n = if quick { 8 } else { 16 };
+    let source = "VALIDATION.md §1: Clift, Grace & Weber 1978";
+    let mut figures = Vec::new();
+    let mut points = Vec::new();
+    for re in [10.0, 20.0, 50.0, 100.0, 200.0] {
+        let mut case = SphereRun::new(re, n);
+        case.domain = SphereBox::Wide;
+        let r = run_sphere(comm, &case)?;
+        let tag = format!("{name} Re {re} {n} cells/D");
+        figures.push(figure(
+            tag,
+            "C_D",
+            r.cd,
+            super::sphere::clift(re),
+            Real::INFINITY,
+            source,
+            r.cells,
+            r.steps,
+            r.wall_s,
+        ));
+        points.push((re, r.cd));
+    }
+    if let (Some(dir), true) = (out, comm.is_root()) {
+        use crate::io::plot::{write_png, Curve, Plot};
+        let clift: Vec<(Real, Real)> = (0..=95)
+            .map(|i| {
+                let re = 10.0 + 2.0 * i as Real;
+                (re, super::sphere::clift(re))
+            })
+            .collect();
+        let label = format!("octograin DLM/FD, {n} cells/D");
+        let curves = [
+            Curve {
+                label: &label,
+                points: &points,
+                reference: false,
+            },
+            Curve {
+                label: "Clift, Grace & Weber 1978",
+                points: &clift,
+                reference: true,
+            },
+        ];
+        let path = dir.join("sphere-drag-curve.png");
+        write_png(
+            &path,
+            &Plot {
+                title: "fixed sphere: drag coefficient against Reynolds number",
+                x_label: "Re = U d / nu",
+                y_label: "C_D",
+                curves: &curves,
+                log_y: true,
+            },
+        )
+        .map_err(|e| DlmfdError::Param {
+            what: "plot",
+            value: Real::NAN,
+            allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
+        })?;
     }
     Ok(Report {
         name: name.into(),
