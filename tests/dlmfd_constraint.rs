@@ -30,6 +30,7 @@ fn small_flow(comm: &Comm, p: &Particle) -> Flow {
     let params = FlowParams {
         nu: 0.05,
         tolerance: 1e-8,
+        viscous_limit: octograin::dlmfd::coupling::VISCOUS_STAGE_LIMIT,
         ..FlowParams::default()
     };
     Flow::new(comm, tree, part, bc, params, |_| [1.0, 0.0, 0.0]).unwrap()

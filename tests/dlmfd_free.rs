@@ -39,6 +39,7 @@ fn released(
         nu: 1e-5,
         fixed_dt: Some(dt),
         tolerance: 1e-9,
+        viscous_limit: octograin::dlmfd::coupling::VISCOUS_STAGE_LIMIT,
         ..FlowParams::default()
     };
     let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3]).unwrap();

@@ -23,6 +23,12 @@ use crate::multigrid::Side;
 use crate::parallel::{reduce, Comm};
 use std::time::Instant;
 
+/// Largest ν Δt/h² with the viscous stage (`DlmfdParams::viscous_stage`): its
+/// forcing, computed on the explicit estimate of u**, is spread by the implicit
+/// solve to the neighbouring fluid cells with a weight that grows with ν Δt/h².
+/// Measured on the cubic array (level 5): stable at 0.64, unstable at 1.0.
+pub const VISCOUS_STAGE_LIMIT: Real = 0.5;
+
 /// Settings of the coupling.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct DlmfdParams {
@@ -184,6 +190,15 @@ impl Dlmfd {
         params: DlmfdParams,
     ) -> Result<Dlmfd, DlmfdError> {
         params.check()?;
+        let vl = flow.params.viscous_limit;
+        if params.viscous_stage && flow.params.nu > 0.0 && !(vl > 0.0 && vl <= VISCOUS_STAGE_LIMIT)
+        {
+            return Err(DlmfdError::Param {
+                what: "the flow's viscous_limit (dt ≤ limit · h²/ν) with the DLM/FD viscous stage",
+                value: vl,
+                allowed: "(0, 0.5]: the viscous-stage forcing grows unstable near ν dt/h² = 1 (0 means no limit); or set viscous_stage = false",
+            });
+        }
         check_particles(flow.tree.domain(), &particles)?;
         let constraint = Constraint::build(
             comm,

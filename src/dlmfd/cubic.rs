@@ -41,10 +41,11 @@ pub struct CubicRun {
 
 impl CubicRun {
     pub fn new(c: Real, level: u8) -> CubicRun {
+        // ν Δt/h² at the bound of the viscous-stage forcing (ν = 1, h = 2^−level)
         CubicRun {
             c,
             level,
-            dt: 2.5e-3,
+            dt: super::coupling::VISCOUS_STAGE_LIMIT * 0.25f64.powi(level as i32),
             t_end: 1.0,
             steady: 1e-5,
             dlmfd: DlmfdParams::default(),
@@ -110,6 +111,7 @@ pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
         fixed_dt: Some(case.dt),
         body_force: [f, 0.0, 0.0],
         tolerance: 1e-8,
+        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
         ..FlowParams::default()
     };
     let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;

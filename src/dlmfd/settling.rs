@@ -157,6 +157,7 @@ pub fn run(comm: &Comm, case: &SettlingRun) -> Result<SettlingResult, DlmfdError
         // the first steps, from rest: no faster than the gravitational scale allows
         dt_max: case.cfl * h / us,
         tolerance: 1e-6,
+        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
         ..FlowParams::default()
     };
     let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;

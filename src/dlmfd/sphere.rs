@@ -155,6 +155,7 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
         nu: u0 * d / case.re,
         cfl: case.cfl,
         tolerance: 1e-6,
+        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
         ..FlowParams::default()
     };
     let mut flow = Flow::new(comm, tree, part, bc, params, |_| [u0, 0.0, 0.0])?;
