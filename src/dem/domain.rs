@@ -88,7 +88,7 @@ impl Dem {
         perm.sort_unstable_by_key(|&i| (keys[i], ps.gid[i]));
         ps.permute_owned(&perm);
         if self.vertex_shear.iter().any(|v| !v.is_empty()) {
-            // Polyhedra run on one rank: the owned set is the same, only re-sorted.
+            // `migrate` kept the vertex histories beside the owned particles.
             let vs = std::mem::take(&mut self.vertex_shear);
             let mut vs: Vec<Option<Vec<Vec3>>> = vs.into_iter().map(Some).collect();
             self.vertex_shear = perm
@@ -128,8 +128,14 @@ impl Dem {
             return keys;
         }
         let me = comm.rank();
+        let slots: Vec<usize> = (0..self.shapes.len() as u32)
+            .map(|s| self.vertex_slots(s))
+            .collect();
         let ps = &mut self.particles;
         let nw = ps.walls;
+        // Vertex histories of polyhedra travel too (sized by the shape).
+        let vs_on = self.vertex_shear.len() == ps.n_owned;
+        let mut vshear = std::mem::take(&mut self.vertex_shear);
         let mut send: Vec<Vec<f64>> = vec![Vec::new(); n_ranks];
         let mut hist: Vec<Vec<f64>> = vec![Vec::new(); n_ranks];
         let mut keep = vec![true; ps.n_owned];
@@ -143,6 +149,15 @@ impl Dem {
                 send[r].extend_from_slice(&ps.wp[i]);
                 for s in &ps.wall_shear[i * nw..(i + 1) * nw] {
                     send[r].extend_from_slice(s);
+                }
+                let want = slots[ps.shape[i] as usize];
+                for k in 0..want {
+                    let s = vshear
+                        .get(i)
+                        .and_then(|v| v.get(k))
+                        .copied()
+                        .unwrap_or([0.0; 3]);
+                    send[r].extend_from_slice(&s);
                 }
                 leaving.push((ps.gid[i], r));
             }
@@ -158,13 +173,26 @@ impl Dem {
             }
         }
         ps.retain_owned(&keep);
+        if vs_on {
+            let mut k = 0;
+            vshear.retain(|_| {
+                k += 1;
+                keep[k - 1]
+            });
+        } else {
+            vshear = vec![Vec::new(); ps.n_owned];
+        }
         let got = comm.alltoallv(&send);
         // A migrant also carries its predicted velocities (this step's forces use
-        // them) and its wall histories.
-        let stride = RECORD + 6 + 3 * nw;
+        // them), its wall histories and its wall-vertex histories.
+        let fixed = RECORD + 6 + 3 * nw;
         for buf in &got {
-            for rec in buf.chunks_exact(stride) {
-                ps.push(unpack(&rec[..RECORD]));
+            let mut at = 0;
+            while at + fixed <= buf.len() {
+                let rec = &buf[at..];
+                let p = unpack(&rec[..RECORD]);
+                let want = slots.get(p.shape as usize).copied().unwrap_or(0);
+                ps.push(p);
                 let i = ps.n_owned - 1;
                 ps.vp[i] = [rec[RECORD], rec[RECORD + 1], rec[RECORD + 2]];
                 ps.wp[i] = [rec[RECORD + 3], rec[RECORD + 4], rec[RECORD + 5]];
@@ -172,8 +200,17 @@ impl Dem {
                     let o = RECORD + 6 + 3 * k;
                     ps.wall_shear[i * nw + k] = [rec[o], rec[o + 1], rec[o + 2]];
                 }
+                let v: Vec<Vec3> = (0..want)
+                    .map(|k| {
+                        let o = fixed + 3 * k;
+                        [rec[o], rec[o + 1], rec[o + 2]]
+                    })
+                    .collect();
+                vshear.push(v);
+                at += fixed + 3 * want;
             }
         }
+        self.vertex_shear = vshear;
         for buf in comm.alltoallv(&hist) {
             for h in buf.chunks_exact(HISTORY) {
                 old.push(History {

@@ -1,7 +1,18 @@
 //! Contacts of non-spherical grains: `convex_convex` (GJK/EPA in `parry3d`, one
-//! contact point per pair of convex parts) and `convex_wall` (one contact per vertex
-//! below the plane, so that a face resting on a wall carries its load on all its
-//! corners instead of jumping between them).
+//! contact point per pair of convex parts), `box_box` (two cuboids: parry's
+//! separating-axis test and face clipping, `contact_manifold_cuboid_cuboid`, a
+//! manifold of up to 8 points) and `convex_wall` (one contact per vertex below the
+//! plane, so that a face resting on a wall carries its load on all its corners
+//! instead of jumping between them).
+//!
+//! Manifold convention (box–box): with points p_i at depths δ_i > 0 along the one
+//! normal n, weights w_i = δ_i / Σδ_j. The normal force at p_i is
+//! w_i (k_n δ_max − γ_n u_n(p_i)), so the total spring force is k_n δ_max — the
+//! single-point law of the deepest point, continuous as points appear at zero depth —
+//! and its centre is the depth-weighted centroid c = Σ w_i p_i, which levels a
+//! tilted face. The tangential force is one history spring per pair, evaluated at c
+//! with the relative velocity there and truncated at μ |Σ F_n,i|. A pair whose
+//! bounding spheres are apart costs one distance test and no narrow phase.
 //!
 //! Convention for composites (glued convex parts): every touching pair of parts is
 //! one contact with its own overlap, normal and point, and the forces and torques
@@ -13,8 +24,9 @@
 //! linear spring–dashpot–slider of `law.rs`; torques are (c − x) × F.
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
-use parry3d_f64::query;
-use parry3d_f64::shape::{Ball, ConvexPolyhedron, Shape as ParryShape};
+use parry3d_f64::query::details::contact_manifold_cuboid_cuboid;
+use parry3d_f64::query::{self, ContactManifold};
+use parry3d_f64::shape::{Ball, ConvexPolyhedron, Cuboid, Shape as ParryShape};
 
 use super::broad::PairOut;
 use super::law::{Damping, Normal, Resolved, Tangential};
@@ -56,18 +68,45 @@ pub fn point_contact(
     meff: Real,
     shear: &mut Vec3,
 ) -> Vec3 {
+    let un = dot(u, n);
+    let fnorm = normal_force(law, depth, un, meff);
+    let ft = tangential(law, dt, n, u, meff, fnorm.abs(), shear);
+    [
+        fnorm * n[0] + ft[0],
+        fnorm * n[1] + ft[1],
+        fnorm * n[2] + ft[2],
+    ]
+}
+
+/// The linear spring–dashpot's normal force k_n δ − γ_n u_n (signed).
+#[inline]
+fn normal_force(law: &Resolved, depth: Real, un: Real, meff: Real) -> Real {
     let Normal::Linear { kn } = law.law.normal else {
         unreachable!("Hertz is refused for polyhedra in Dem::new")
     };
-    let un = dot(u, n);
     let gamma = match law.law.damping {
         Damping::PerMass(g) => meff * g,
         Damping::Restitution(_) => law.damp_factor * (kn * meff).sqrt(),
     };
-    let fnorm = kn * depth - gamma * un;
+    kn * depth - gamma * un
+}
+
+/// The tangential force at a contact with relative velocity `u` and normal force
+/// magnitude `fn_abs` (the Coulomb limit is μ `fn_abs`).
+#[inline]
+fn tangential(
+    law: &Resolved,
+    dt: Real,
+    n: Vec3,
+    u: Vec3,
+    meff: Real,
+    fn_abs: Real,
+    shear: &mut Vec3,
+) -> Vec3 {
+    let un = dot(u, n);
     let ut = [u[0] - un * n[0], u[1] - un * n[1], u[2] - un * n[2]];
-    let limit = law.law.mu * fnorm.abs();
-    let ft = match law.law.tangential {
+    let limit = law.law.mu * fn_abs;
+    match law.law.tangential {
         Tangential::Frictionless => [0.0; 3],
         Tangential::Slider { eta_t } => {
             let m = dot(ut, ut).sqrt();
@@ -102,12 +141,152 @@ pub fn point_contact(
             }
             ft
         }
+    }
+}
+
+/// A grain shape that is one rectangular box: parry's `Cuboid` (half extents) at
+/// `pose` in the grain's body frame. Box pairs take the SAT manifold instead of
+/// GJK/EPA on the hull.
+#[derive(Clone)]
+pub struct BoxShape {
+    pub pose: Isometry3<Real>,
+    pub cuboid: Cuboid,
+}
+
+/// The box a one-part hull of 8 vertices is, if it is one: from a vertex, the three
+/// nearest others span orthogonal edges, and every vertex is a corner of that box.
+pub fn as_box(shape: &crate::shape::Shape) -> Option<BoxShape> {
+    let parts = shape.parts();
+    if parts.len() != 1 || parts[0].hull.points().len() != 8 {
+        return None;
+    }
+    let part = &parts[0];
+    let pts: Vec<nalgebra::Vector3<Real>> = part.hull.points().iter().map(|p| p.coords).collect();
+    let p0 = pts[0];
+    let mut rest: Vec<nalgebra::Vector3<Real>> = pts[1..].iter().map(|p| p - p0).collect();
+    rest.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    let (e0, e1, e2) = (rest[0], rest[1], rest[2]);
+    let scale = e2.norm();
+    let tol = 1e-9 * scale * scale;
+    if e0.dot(&e1).abs() > tol || e0.dot(&e2).abs() > tol || e1.dot(&e2).abs() > tol {
+        return None;
+    }
+    for p in &pts {
+        let d = p - p0;
+        let on = |e: &nalgebra::Vector3<Real>| {
+            let t = d.dot(e) / e.norm_squared();
+            (t.abs() < 1e-9 || (t - 1.0).abs() < 1e-9).then_some(t)
+        };
+        let (Some(a), Some(b), Some(c)) = (on(&e0), on(&e1), on(&e2)) else {
+            return None;
+        };
+        if (d - (e0 * a + e1 * b + e2 * c)).norm() > 1e-9 * scale {
+            return None;
+        }
+    }
+    let mut e2u = e2.normalize();
+    let (e0u, e1u) = (e0.normalize(), e1.normalize());
+    if e0u.cross(&e1u).dot(&e2u) < 0.0 {
+        e2u = -e2u;
+    }
+    let centre = p0 + 0.5 * (e0 + e1 + e2);
+    let rot = nalgebra::Rotation3::from_basis_unchecked(&[e0u, e1u, e2u]);
+    let pose = part.pose
+        * Isometry3::from_parts(
+            Translation3::new(centre.x, centre.y, centre.z),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        );
+    let half = nalgebra::Vector3::new(0.5 * e0.norm(), 0.5 * e1.norm(), 0.5 * e2.norm());
+    Some(BoxShape {
+        pose,
+        cuboid: Cuboid::new(half),
+    })
+}
+
+/// The manifold of two boxes: (points, depths) and the unit normal from b to a.
+fn box_manifold(dem: &Dem, a: usize, b: usize) -> Option<(Vec<(Vec3, Real)>, Vec3)> {
+    let ps = &dem.particles;
+    let ba = dem.boxes[ps.shape[a] as usize].as_ref()?;
+    let bb = dem.boxes[ps.shape[b] as usize].as_ref()?;
+    let pa = iso(ps.x[a], ps.q[a]) * ba.pose;
+    let pb = iso(ps.x[b], ps.q[b]) * bb.pose;
+    let pos12 = pa.inv_mul(&pb);
+    let mut m: ContactManifold<(), ()> = ContactManifold::new();
+    contact_manifold_cuboid_cuboid(&pos12, &ba.cuboid, &bb.cuboid, 0.0, &mut m);
+    let pts: Vec<(Vec3, Real)> = m
+        .points
+        .iter()
+        .filter(|c| c.dist < 0.0)
+        .map(|c| {
+            let p1 = pa * c.local_p1;
+            let p2 = pb * c.local_p2;
+            let p = (p1.coords + p2.coords) * 0.5;
+            ([p.x, p.y, p.z], -c.dist)
+        })
+        .collect();
+    if pts.is_empty() {
+        return Some((pts, [0.0; 3]));
+    }
+    // local_n1 points from a towards b: the normal from b to a is its opposite.
+    let n = pa.rotation * (-m.local_n1);
+    Some((pts, [n.x, n.y, n.z]))
+}
+
+/// The box–box pair force with the manifold convention of the module doc.
+fn box_box(
+    dem: &Dem,
+    law: &Resolved,
+    a: usize,
+    b: usize,
+    pts: &[(Vec3, Real)],
+    n: Vec3,
+    shear: &mut Vec3,
+) -> PairOut {
+    let ps = &dem.particles;
+    let meff = ps.mass[a] * ps.mass[b] / (ps.mass[a] + ps.mass[b]);
+    let sum: Real = pts.iter().map(|p| p.1).sum();
+    let dmax = pts.iter().map(|p| p.1).fold(0.0, Real::max);
+    let vel = |c: Vec3| {
+        let ra = [c[0] - ps.x[a][0], c[1] - ps.x[a][1], c[2] - ps.x[a][2]];
+        let rb = [c[0] - ps.x[b][0], c[1] - ps.x[b][1], c[2] - ps.x[b][2]];
+        let wa = cross(ps.wp[a], ra);
+        let wb = cross(ps.wp[b], rb);
+        (
+            [
+                ps.vp[a][0] + wa[0] - ps.vp[b][0] - wb[0],
+                ps.vp[a][1] + wa[1] - ps.vp[b][1] - wb[1],
+                ps.vp[a][2] + wa[2] - ps.vp[b][2] - wb[2],
+            ],
+            ra,
+            rb,
+        )
     };
-    [
-        fnorm * n[0] + ft[0],
-        fnorm * n[1] + ft[1],
-        fnorm * n[2] + ft[2],
-    ]
+    let mut out = PairOut::default();
+    let mut fn_total = 0.0;
+    let mut c = [0.0; 3];
+    let apply = |f: Vec3, ra: Vec3, rb: Vec3, out: &mut PairOut| {
+        let ta = cross(ra, f);
+        let tb = cross(rb, [-f[0], -f[1], -f[2]]);
+        for k in 0..3 {
+            out.f[k] += f[k];
+            out.ta[k] += ta[k];
+            out.tb[k] += tb[k];
+        }
+    };
+    for &(p, depth) in pts {
+        let w = depth / sum;
+        let (u, ra, rb) = vel(p);
+        let fnorm = w * normal_force(law, dmax, dot(u, n), meff);
+        fn_total += fnorm;
+        apply([fnorm * n[0], fnorm * n[1], fnorm * n[2]], ra, rb, &mut out);
+        for k in 0..3 {
+            c[k] += w * p[k];
+        }
+    }
+    let (u, ra, rb) = vel(c);
+    let ft = tangential(law, dem.dt, n, u, meff, fn_total.abs(), shear);
+    apply(ft, ra, rb, &mut out);
+    out
 }
 
 /// A part of a body in the world: a ball (a sphere) or a borrowed hull.
@@ -171,6 +350,13 @@ pub fn body_body(dem: &Dem, law: &Resolved, a: usize, b: usize, shear: &mut Vec3
     if dot(d, d) >= rs * rs {
         *shear = [0.0; 3];
         return PairOut::default();
+    }
+    if let Some((pts, n)) = box_manifold(dem, a, b) {
+        if pts.is_empty() {
+            *shear = [0.0; 3];
+            return PairOut::default();
+        }
+        return box_box(dem, law, a, b, &pts, n, shear);
     }
     let contacts = part_contacts(dem, a, b);
     if contacts.is_empty() {
@@ -264,6 +450,9 @@ pub fn overlap_depth(dem: &Dem, a: usize, b: usize) -> Real {
             ps.x[a][2] - ps.x[b][2],
         ];
         return (ps.radius[a] + ps.radius[b] - dot(d, d).sqrt()).max(0.0);
+    }
+    if let Some((pts, _)) = box_manifold(dem, a, b) {
+        return pts.iter().map(|p| p.1).fold(0.0, Real::max);
     }
     part_contacts(dem, a, b)
         .iter()

@@ -84,6 +84,8 @@ pub struct Dem {
     /// Walls each owned particle may touch before the next rebuild (`walls::near_mask`).
     pub(crate) wall_near: Vec<u64>,
     pub(crate) hot: Vec<super::forces::Hot>,
+    /// Per shape: the box it is, if it is one (box pairs take the SAT manifold).
+    pub(crate) boxes: Vec<Option<super::nonsphere::BoxShape>>,
 }
 
 /// What to build a `Dem` from: the particles of every rank may be given on every rank
@@ -174,11 +176,6 @@ impl Dem {
             ));
         }
         let polyhedra = particles.iter().any(|p| p.shape != SPHERE);
-        if polyhedra && comm.size() > 1 {
-            return Err(DemError::Unsupported(
-                "non-spherical grains run on one rank only (their wall-vertex histories do not migrate yet)".into(),
-            ));
-        }
         if polyhedra
             && (matches!(params.pair.normal, super::law::Normal::Hertz { .. })
                 || matches!(params.wall.normal, super::law::Normal::Hertz { .. })
@@ -214,7 +211,10 @@ impl Dem {
                 Some(c) => Plane::cylinder(k, w.point, w.normal, c.radius, c.span)?,
             };
         }
-        let (dt, dt_max) = check_dt(comm, &params, &pair_law, &wall_law, &particles, &walls)?;
+        let parts: Vec<usize> = shapes.iter().map(|s| s.parts().len().max(1)).collect();
+        let (dt, dt_max) = check_dt(
+            comm, &params, &pair_law, &wall_law, &particles, &walls, &parts,
+        )?;
         let r_min = comm.max_f64(
             -particles
                 .iter()
@@ -243,6 +243,7 @@ impl Dem {
             ps.push(*p);
         }
         let vertex_shear = vec![Vec::new(); 0];
+        let boxes = shapes.iter().map(super::nonsphere::as_box).collect();
         let mut dem = Dem {
             particles: ps,
             shapes,
@@ -262,6 +263,7 @@ impl Dem {
             started: false,
             wall_near: Vec::new(),
             hot: Vec::new(),
+            boxes,
         };
         dem.reset_vertex_shear();
         dem.rebuild(comm);
@@ -270,14 +272,19 @@ impl Dem {
     }
 
     pub(crate) fn reset_vertex_shear(&mut self) {
-        let nw = self.walls.len();
         self.vertex_shear = (0..self.particles.n_owned)
-            .map(|i| {
-                let s = &self.shapes[self.particles.shape[i] as usize];
-                let nv: usize = s.parts().iter().map(|p| p.hull.points().len()).sum();
-                vec![[0.0; 3]; nv * nw]
-            })
+            .map(|i| vec![[0.0; 3]; self.vertex_slots(self.particles.shape[i])])
             .collect();
+    }
+
+    /// Wall-vertex history slots of a grain of `shape` (vertices × walls; 0 for spheres).
+    pub(crate) fn vertex_slots(&self, shape: u32) -> usize {
+        if shape == SPHERE {
+            return 0;
+        }
+        let s = &self.shapes[shape as usize];
+        let nv: usize = s.parts().iter().map(|p| p.hull.points().len()).sum();
+        nv * self.walls.len()
     }
 
     /// Refuse a start with overlaps beyond `max_overlap` of the smaller radius.
@@ -351,31 +358,40 @@ fn check_dt(
     wall: &Resolved,
     particles: &[Particle],
     walls: &[Plane],
+    parts: &[usize],
 ) -> Result<(Real, Real), DemError> {
-    // The lightest body sets the stiffest contact; a polyhedron resting on up to
-    // four vertex springs, with rotation, behaves as a lighter one: m / (4 (1 + m r²/I)).
+    // The lightest body sets the stiffest contact. A polyhedron's contact point at
+    // lever r sees the generalised mass m / (1 + m r²/I) (rotation); with k_parts
+    // part contacts per pair (composites; a box manifold carries k_n δ_max in
+    // total: one) it is k_parts times lighter, and on a wall, where each of up to
+    // four vertices of a face is its own spring, four times lighter again.
     let mut m_min = Real::INFINITY;
+    let mut m_pair_min = Real::INFINITY;
     let mut m_gen_min = Real::INFINITY;
     let mut r_min = Real::INFINITY;
     for p in particles {
         m_min = m_min.min(p.mass);
         r_min = r_min.min(p.radius);
-        let g = if p.shape == SPHERE {
-            p.mass
+        let (g_pair, g_wall) = if p.shape == SPHERE {
+            (p.mass, p.mass)
         } else {
             let i_min = p.inertia.iter().cloned().fold(Real::INFINITY, Real::min);
-            p.mass / (4.0 * (1.0 + p.mass * p.radius * p.radius / i_min))
+            let k = parts.get(p.shape as usize).copied().unwrap_or(1) as Real;
+            let g = p.mass / (1.0 + p.mass * p.radius * p.radius / i_min);
+            (g / k, g / (4.0 * k))
         };
-        m_gen_min = m_gen_min.min(g);
+        m_pair_min = m_pair_min.min(g_pair);
+        m_gen_min = m_gen_min.min(g_wall);
     }
     let m_min = -comm.max_f64(-m_min);
+    let m_pair_min = -comm.max_f64(-m_pair_min);
     let m_gen_min = -comm.max_f64(-m_gen_min);
     let r_min = -comm.max_f64(-r_min);
     if !m_min.is_finite() {
         return Ok((params.dt.unwrap_or(1e-6), Real::INFINITY));
     }
     let v = params.hertz_velocity;
-    let tc_pair = pair.contact_time(0.5 * m_gen_min.min(m_min), 0.5 * r_min, v);
+    let tc_pair = pair.contact_time(0.5 * m_pair_min.min(m_min), 0.5 * r_min, v);
     let tc_wall = if walls.is_empty() {
         Real::INFINITY
     } else {

@@ -5,6 +5,15 @@
 //! less three sizes) as (grains with centre inside) × (grain volume) / (region).
 //! Reference for spheres: random packings of equal spheres lie between random
 //! loose (≈ 0.58 with friction) and random close packing (≈ 0.64).
+//!
+//! Cubes (edge d = 1 mm, 2,000 in a box 20 d wide) take a softer but physical law:
+//! k_n from a contact time t_c = 4e-4 s for the pair's effective mass m/2 at
+//! restitution e = 0.5 (linear spring–dashpot), the history spring k_t = 2/7 k_n,
+//! μ = 0.5; on the walls every vertex is its own spring of k_n/4, so that a face
+//! resting on the floor has the pair's stiffness. Impacts at the pour's largest
+//! speed (≈ 0.6 m/s) overlap by ≈ v t_c/π ≈ 0.08 d. Settled: mean kinetic energy
+//! per grain below 1e-6 m g d after t = 0.15 s. Reported, not gated: no reference
+//! packing fraction of poured frictional cubes is in VALIDATION.md.
 
 use std::path::Path;
 use std::time::Instant;
@@ -28,6 +37,8 @@ struct Pour {
     steps: u64,
     kinetic_per_grain: Real,
     height: Real,
+    dt: Real,
+    time: Real,
 }
 
 /// Pour `n` grains of `shape` (`None`: spheres of diameter D) into a box `side`² wide.
@@ -36,7 +47,7 @@ fn pour(
     n: usize,
     side: Real,
     shape: Option<Shape>,
-    kn: Real,
+    laws: (ContactLaw, ContactLaw),
     max_time: Real,
     out: Option<&Path>,
 ) -> Result<Pour, DemError> {
@@ -44,8 +55,7 @@ fn pour(
     // under a tangential load (it creeps at U_t = F_t/γ_t, mm/s here), so a pile of
     // grains on it never settles. Where the contact point moves between features,
     // the pair's history is rotated into the new tangent plane (as for spheres).
-    let law = ContactLaw::lammps_hooke_history(kn, kn, 1062.96, 1062.96, 0.5);
-    let mut params = Params::new(law, law);
+    let mut params = Params::new(laws.0, laws.1);
     params.skin = Some(0.2 * D);
     let mut s = Setup::new(params);
     s.walls = Plane::open_box([0.0; 3], [side, side, 1.0], false);
@@ -90,6 +100,14 @@ fn pour(
         if dem.stats.time > 0.15 && ke_per < 1e-6 * m * 9.81 * D {
             break;
         }
+        if std::env::var_os("OCTOGRAIN_DEM_PROGRESS").is_some() && comm.is_root() {
+            eprintln!(
+                "t = {:.4} s, step {}, kinetic energy per grain / (m g d) = {:.3e}",
+                dem.stats.time,
+                dem.stats.steps,
+                ke_per / (m * 9.81 * D)
+            );
+        }
     }
     if let Some(path) = out {
         dem.write_vtkhdf(comm, path)
@@ -119,6 +137,8 @@ fn pour(
         steps: dem.stats.steps,
         kinetic_per_grain: ke_per,
         height: top,
+        dt: dem.dt,
+        time: dem.stats.time,
     })
 }
 
@@ -130,7 +150,8 @@ pub fn run_spheres(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Repor
         (10_000, 0.021)
     };
     let file = out.map(|d| d.join("dem-pour.vtkhdf"));
-    let p = pour(comm, n, side, None, 164.56, 1.0, file.as_deref())?;
+    let law = ContactLaw::lammps_hooke_history(164.56, 164.56, 1062.96, 1062.96, 0.5);
+    let p = pour(comm, n, side, None, (law, law), 1.0, file.as_deref())?;
     let checks = vec![Check::within(
         format!("{n} spheres: interior packing fraction"),
         "random packing of equal spheres: 0.58 (loose) .. 0.64 (close)",
@@ -158,17 +179,29 @@ pub fn run_spheres(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Repor
 
 pub fn run_cubes(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Report, DemError> {
     let t0 = Instant::now();
-    let (n, side) = if quick { (300, 0.008) } else { (2_000, 0.016) };
+    let (n, side) = if quick { (300, 0.010) } else { (2_000, 0.020) };
     let file = out.map(|d| d.join("dem-pour-cubes.vtkhdf"));
-    let p = pour(
-        comm,
-        n,
-        side,
-        Some(Shape::cube(D)?),
-        164.56,
-        1.0,
-        file.as_deref(),
-    )?;
+    let cube = Shape::cube(D)?;
+    let m = RHO * cube.volume(0.0);
+    let tangential = |kn: Real| crate::dem::Tangential::History {
+        kt: 2.0 / 7.0 * kn,
+        gamma_t: 0.0,
+    };
+    let mut pair = ContactLaw::linear_from_contact_time(
+        4e-4,
+        0.5 * m,
+        0.5,
+        crate::dem::Tangential::Frictionless,
+        0.5,
+    );
+    let crate::dem::Normal::Linear { kn } = pair.normal else {
+        unreachable!("a linear law")
+    };
+    pair.tangential = tangential(kn);
+    let mut wall = pair;
+    wall.normal = crate::dem::Normal::Linear { kn: 0.25 * kn };
+    wall.tangential = tangential(0.25 * kn);
+    let p = pour(comm, n, side, Some(cube), (pair, wall), 1.0, file.as_deref())?;
     let settled = p.kinetic_per_grain < 1e-6 * RHO * D.powi(3) * 9.81 * D;
     let checks = vec![Check::new(
         format!("{n} cubes: settled (kinetic energy per grain < 1e-6 m g d)"),
@@ -179,7 +212,12 @@ pub fn run_cubes(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Report,
         false,
     )];
     let notes = vec![
-        ("interior packing fraction (reported)".into(), p.phi),
+        (
+            "packing fraction (reported): cube volume / region 2 d from walls and floor, below top - 3 d".into(),
+            p.phi,
+        ),
+        ("time step (s)".into(), p.dt),
+        ("simulated time (s)".into(), p.time),
         ("steps".into(), p.steps as f64),
         (
             "kinetic energy per grain at the end (J)".into(),
