@@ -36,6 +36,10 @@ pub fn parse(text: &str, file_name: &str) -> Result<Case, CaseError> {
     if !index.contains("output.name") {
         case.output.name = default_name(file_name);
     }
+    // A DEM case runs to dem.end_time; run.steps caps it only when written.
+    if case.dem.is_some() && !index.contains("run.steps") {
+        case.run.steps = super::validate::MAX_STEPS;
+    }
     validate(&case, &index, file_name)?;
     Ok(case)
 }

@@ -12,6 +12,8 @@
 //! layers below need not check their input again. Unknown keys are errors (a typo must
 //! not silently fall back to a default).
 
+mod dem;
+mod dem_check;
 mod error;
 mod flow;
 pub mod keys;
@@ -23,6 +25,10 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use dem::{
+    ContactSpec, DemSpec, GrainShape, InsertSpec, Model, Orientation, Placement,
+    RadiusDistribution, WallKind, WallSpec,
+};
 pub use error::CaseError;
 pub use flow::{FlowAdaptSpec, FlowSpec, Initial, SidesSpec, SIDE_KEYS};
 pub use load::{load, parse, VERSION};

@@ -17,6 +17,8 @@ pub struct Case {
     /// Case-file format version; only `1` is read.
     pub version: u32,
     pub domain: DomainSpec,
+    /// Required, except in a DEM case (checked in `validate.rs`).
+    #[serde(default)]
     pub mesh: MeshSpec,
     #[serde(default)]
     pub poisson: PoissonSpec,
@@ -29,6 +31,9 @@ pub struct Case {
     /// `[flow]`: present in a Navier–Stokes case (then there is no `[poisson]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flow: Option<super::flow::FlowSpec>,
+    /// `[dem]`: present in a discrete-element case (no `[flow]`, no `[poisson]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dem: Option<super::dem::DemSpec>,
 }
 
 /// `[domain]`: a brick of root cubes.
@@ -57,6 +62,16 @@ pub struct MeshSpec {
     pub max_level: u8,
     /// Geometric refinement regions.
     pub refine: Vec<RefineSpec>,
+}
+
+impl Default for MeshSpec {
+    fn default() -> MeshSpec {
+        MeshSpec {
+            level: 0,
+            max_level: 0,
+            refine: Vec::new(),
+        }
+    }
 }
 
 /// `[mesh]` as written: `max_level` may be left out.

@@ -24,10 +24,19 @@ pub const MAX_STEPS: u32 = 1_000_000;
 pub(crate) fn validate(case: &Case, index: &SpanIndex, file: &str) -> Result<(), CaseError> {
     let c = Checker { index, file };
     domain(&c, &case.domain)?;
+    if case.dem.is_none() && !index.contains("mesh") {
+        return Err(CaseError::MissingKey {
+            file: file.to_string(),
+            line: Some(1),
+            key: "mesh".into(),
+            allowed: "required (a [mesh] table), except in a DEM case".into(),
+        });
+    }
     mesh(&c, &case.mesh)?;
-    match &case.flow {
-        Some(f) => flow(&c, f, case)?,
-        None => poisson(&c, &case.poisson, &case.domain)?,
+    match (&case.dem, &case.flow) {
+        (Some(d), _) => super::dem_check::dem(&c, d, case)?,
+        (None, Some(f)) => flow(&c, f, case)?,
+        (None, None) => poisson(&c, &case.poisson, &case.domain)?,
     }
     run(&c, &case.run)?;
     output(&c, &case.output)?;
@@ -286,14 +295,14 @@ fn parallel(c: &Checker, p: &ParallelSpec) -> Result<(), CaseError> {
 }
 
 /// Builds the errors: the file, the line from the span index, the range from `keys`.
-struct Checker<'a> {
-    index: &'a SpanIndex,
-    file: &'a str,
+pub(crate) struct Checker<'a> {
+    pub(crate) index: &'a SpanIndex,
+    pub(crate) file: &'a str,
 }
 
 impl Checker<'_> {
     /// `Err(out of range)` unless `ok`; `detail` adds the values the rule depends on.
-    fn ensure(
+    pub(crate) fn ensure(
         &self,
         ok: bool,
         key: &str,
@@ -307,24 +316,24 @@ impl Checker<'_> {
         }
     }
 
-    fn positive(&self, key: &str, x: Real) -> Result<(), CaseError> {
+    pub(crate) fn positive(&self, key: &str, x: Real) -> Result<(), CaseError> {
         self.ensure(x.is_finite() && x > 0.0, key, real(x), None)
     }
 
-    fn finite3(&self, key: &str, v: &Vec3) -> Result<(), CaseError> {
+    pub(crate) fn finite3(&self, key: &str, v: &Vec3) -> Result<(), CaseError> {
         self.ensure(v.iter().all(|x| x.is_finite()), key, list(v), None)
     }
 
     /// The line of the first of `keys` written in the file (a rule about two keys
     /// points at whichever the user wrote), else of the first key's section.
-    fn line_for(&self, keys: &[&str]) -> Option<usize> {
+    pub(crate) fn line_for(&self, keys: &[&str]) -> Option<usize> {
         keys.iter()
             .find(|k| self.index.contains(k))
             .map_or_else(|| self.index.line_of(keys[0]), |k| self.index.line_of(k))
     }
 
     /// The documented range of `key`, with the values a rule depends on in `detail`.
-    fn out_of_range_at(
+    pub(crate) fn out_of_range_at(
         &self,
         line: Option<usize>,
         key: &str,
@@ -338,7 +347,7 @@ impl Checker<'_> {
         self.error(line, key, value, allowed)
     }
 
-    fn error(
+    pub(crate) fn error(
         &self,
         line: Option<usize>,
         key: &str,
@@ -356,11 +365,11 @@ impl Checker<'_> {
 }
 
 /// A real as the user would write it (`1e-9`, `NaN`, `inf`).
-fn real(x: Real) -> String {
+pub(crate) fn real(x: Real) -> String {
     format!("{x:?}")
 }
 
-fn list<T: Debug>(v: &[T]) -> String {
+pub(crate) fn list<T: Debug>(v: &[T]) -> String {
     let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
     format!("[{}]", items.join(", "))
 }

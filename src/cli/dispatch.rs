@@ -28,6 +28,9 @@ pub fn run_case(comm: &Comm, case: &Case, req: RunRequest) -> anyhow::Result<Rep
         progress: req.progress,
         case_path: req.case_path,
     };
+    if case.dem.is_some() {
+        return Report::of(&octograin::run::dem::run_dem(comm, case, &opts)?);
+    }
     if case.flow.is_some() {
         return Report::of(&octograin::run::flow::run_flow(comm, case, &opts)?);
     }

@@ -118,6 +118,24 @@ impl Dem {
         (comm.sum_u64(pairs), comm.sum_u64(walls))
     }
 
+    /// The largest overlap now, as a fraction of the smaller (bounding) radius, over
+    /// listed pairs and walls (a maximum: the same on any rank count).
+    pub fn max_overlap(&self, comm: &Comm) -> Real {
+        let ps = &self.particles;
+        let mut worst: Real = 0.0;
+        for p in &self.list.pairs {
+            let (a, b) = (p[0] as usize, p[1] as usize);
+            let d = super::nonsphere::overlap_depth(self, a, b);
+            worst = worst.max(d / ps.radius[a].min(ps.radius[b]));
+        }
+        for i in 0..ps.n_owned {
+            for w in &self.walls {
+                worst = worst.max(super::nonsphere::wall_depth(self, i, w) / ps.radius[i]);
+            }
+        }
+        comm.max_f64(worst)
+    }
+
     /// Wrapping sum over particles of a mix of the global id with the exact bits of
     /// position, velocity and angular velocity: the same for any partition.
     pub fn checksum(&self, comm: &Comm) -> u64 {

@@ -202,18 +202,7 @@ pub fn run_flow(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<FlowSumma
         .flow
         .as_ref()
         .ok_or_else(|| Error::UnknownCase("the case has no [flow] table".into()))?;
-    let out_dir = opts
-        .out_dir
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(&case.output.dir));
-    if comm.is_root() {
-        std::fs::create_dir_all(&out_dir).map_err(|e| Error::Fs {
-            path: out_dir.clone(),
-            what: "cannot create the output folder",
-            source: e,
-        })?;
-    }
-    comm.barrier();
+    let out_dir = super::output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mut stages = Stages::default();
     let domain = super::mesh::domain(case)?;

@@ -5,6 +5,8 @@
 //! partition and gathered only to adapt and to write, so that one rank and many
 //! compute the same bits (the solver's sums are order independent).
 
+pub mod dem;
+pub mod dem_setup;
 pub mod flow;
 pub mod manufactured;
 pub mod mesh;
@@ -182,18 +184,7 @@ fn set_threads(n: u32) {
 pub fn run_case(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<RunSummary, Error> {
     let t_start = std::time::Instant::now();
     set_threads(case.parallel.threads);
-    let out_dir = opts
-        .out_dir
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(&case.output.dir));
-    if comm.is_root() {
-        std::fs::create_dir_all(&out_dir).map_err(|e| Error::Fs {
-            path: out_dir.clone(),
-            what: "cannot create the output folder",
-            source: e,
-        })?;
-    }
-    comm.barrier();
+    let out_dir = output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mf = Manufactured::new(case);
     let mut stages = Stages::default();
@@ -289,6 +280,23 @@ pub fn run_case(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<RunSummar
         stages,
         wall_s: t_start.elapsed().as_secs_f64(),
     })
+}
+
+/// The output folder (`--out`, else `output.dir`), created on the root. Collective.
+pub(crate) fn output_dir(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<PathBuf, Error> {
+    let out_dir = opts
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&case.output.dir));
+    if comm.is_root() {
+        std::fs::create_dir_all(&out_dir).map_err(|e| Error::Fs {
+            path: out_dir.clone(),
+            what: "cannot create the output folder",
+            source: e,
+        })?;
+    }
+    comm.barrier();
+    Ok(out_dir)
 }
 
 fn progress_bar(comm: &Comm, on: bool, len: u64, pos: u64) -> Option<indicatif::ProgressBar> {

@@ -89,10 +89,7 @@ impl Monitor {
                 r.viscous_cycles
             ));
         }
-        let tmp = crate::io::tmp_path(&self.csv);
-        std::fs::write(&tmp, text).map_err(|e| IoError::fs(&tmp, "writing", e))?;
-        std::fs::rename(&tmp, &self.csv)
-            .map_err(|e| IoError::fs(&self.csv, format!("renaming {} to it", tmp.display()), e))?;
+        write_atomic(&self.csv, &text)?;
         let measured: Vec<(Real, Real)> = self
             .rows
             .iter()
@@ -121,6 +118,14 @@ impl Monitor {
             },
         )
     }
+}
+
+/// Write `text` to `path` through a temporary file and a rename (never half written).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), IoError> {
+    let tmp = crate::io::tmp_path(path);
+    std::fs::write(&tmp, text).map_err(|e| IoError::fs(&tmp, "writing", e))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| IoError::fs(path, format!("renaming {} to it", tmp.display()), e))
 }
 
 fn parse_row(line: &str) -> Option<Row> {

@@ -1,0 +1,257 @@
+//! Running a DEM case (a case with `[dem]`): build the grains (`dem_setup`), check
+//! them (`Dem::new` refuses overlaps, bad laws and unstable steps; the case checker
+//! has already run the same checks), then advance in blocks of steps to
+//! `dem.end_time` (the step is shortened uniformly so that an integer number of
+//! steps lands on it), with the named stages `step`, `monitor` (every
+//! `dem.monitor_every` steps: kinetic energy, contacts, largest overlap; CSV and PNG
+//! at the end) and `output` (VTKHDF PolyData every `output.every` steps, with a
+//! `.series` index for ParaView). At most `run.steps` steps when that key is written.
+
+use super::stages::Stages;
+use super::RunOptions;
+use crate::case::Case;
+use crate::dem::Dem;
+use crate::error::Error;
+use crate::io::plot::{self, Curve, Plot};
+use crate::io::{IoError, Series};
+use crate::math::Real;
+use crate::parallel::Comm;
+use serde::Serialize;
+use std::path::Path;
+
+/// What a DEM run did.
+#[derive(Clone, Debug, Serialize)]
+pub struct DemSummary {
+    pub case: String,
+    pub steps: u64,
+    pub time: Real,
+    pub dt: Real,
+    pub particles: u64,
+    pub ranks: usize,
+    pub threads: usize,
+    /// Translational + rotational kinetic energy at the end (J).
+    pub kinetic_energy: Real,
+    pub contacts: u64,
+    pub wall_contacts: u64,
+    /// Largest overlap at the end / smaller radius.
+    pub max_overlap: Real,
+    /// Lowest and highest centre height (m).
+    pub z_min: Real,
+    pub z_max: Real,
+    pub rebuilds: u64,
+    pub checksum: String,
+    pub output_dir: String,
+    pub series: Option<String>,
+    pub monitor_csv: String,
+    pub plot_png: String,
+    pub stages: Stages,
+    pub wall_s: Real,
+}
+
+impl std::fmt::Display for DemSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "DEM case {}: {} particles, {} steps of {:.4e} s to t = {:.6} on {} rank(s) x {} thread(s)",
+            self.case, self.particles, self.steps, self.dt, self.time, self.ranks, self.threads
+        )?;
+        writeln!(
+            f,
+            "kinetic energy {:.6e} J; {} contacts, {} wall contacts; largest overlap {:.3e} of the radius",
+            self.kinetic_energy, self.contacts, self.wall_contacts, self.max_overlap
+        )?;
+        writeln!(f, "centres between z = {:.6e} and {:.6e} m", self.z_min, self.z_max)?;
+        writeln!(f, "checksum {}", self.checksum)?;
+        writeln!(f, "stages:")?;
+        write!(f, "{}", self.stages)?;
+        match &self.series {
+            Some(s) => writeln!(f, "output: {s} (open it in ParaView; Glyph by radius)")?,
+            None => writeln!(f, "output: no snapshots requested")?,
+        }
+        writeln!(f, "monitor: {} and {}", self.monitor_csv, self.plot_png)
+    }
+}
+
+/// One monitor row.
+#[derive(Clone, Debug)]
+struct Row {
+    step: u64,
+    time: Real,
+    kinetic: Real,
+    rotational: Real,
+    contacts: u64,
+    wall_contacts: u64,
+    max_overlap: Real,
+}
+
+fn row(comm: &Comm, dem: &Dem) -> Row {
+    let e = dem.energy(comm);
+    let (c, w) = dem.contact_counts(comm);
+    Row {
+        step: dem.stats.steps,
+        time: dem.stats.time,
+        kinetic: e.kinetic,
+        rotational: e.rotational,
+        contacts: c,
+        wall_contacts: w,
+        max_overlap: dem.max_overlap(comm),
+    }
+}
+
+/// The engine's error as a run error.
+fn engine(e: impl std::fmt::Display) -> Error {
+    Error::UnknownCase(format!("DEM: {e}"))
+}
+
+/// Build the engine for `case` (collective).
+pub fn build(comm: &Comm, case: &Case) -> Result<Dem, Error> {
+    let built = super::dem_setup::build(case)
+        .map_err(|b| engine(format!("{} = {}: allowed {}", b.key, b.value, b.allowed)))?;
+    Dem::new(comm, built.setup).map_err(engine)
+}
+
+/// Run the DEM case `case` (it has `[dem]`); see the module doc.
+pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary, Error> {
+    let t_start = std::time::Instant::now();
+    let spec = case
+        .dem
+        .as_ref()
+        .ok_or_else(|| Error::UnknownCase("the case has no [dem] table".into()))?;
+    if let Some(r) = &opts.restart {
+        return Err(Error::Restart {
+            file: r.clone(),
+            why: "a DEM case does not restart from checkpoints yet".into(),
+        });
+    }
+    super::set_threads(case.parallel.threads);
+    let out_dir = super::output_dir(comm, case, opts)?;
+    let name = case.output.name.clone();
+    let mut stages = Stages::default();
+    let mut dem = stages.time("setup", || build(comm, case))?;
+    crate::dem::pool::on_this_thread(|| {
+        // An integer number of equal steps to end_time.
+        let n_end = (spec.end_time / dem.dt).ceil().max(1.0);
+        dem.dt = spec.end_time / n_end;
+        let steps = (n_end as u64).min(case.run.steps as u64);
+        let mut series = (case.output.every > 0).then(|| Series::create(&out_dir, &name));
+        let mut rows = vec![stages.time("monitor", || row(comm, &dem))];
+        if let Some(s) = series.as_mut() {
+            stages.time("output", || snapshot(comm, &dem, s))?;
+        }
+        let bar = super::progress_bar(comm, opts.progress, steps, 0);
+        let every_out = case.output.every as u64;
+        let every_mon = spec.monitor_every.max(1) as u64;
+        while dem.stats.steps < steps {
+            let s = dem.stats.steps;
+            let next = |e: u64| if e > 0 { (s / e + 1) * e } else { u64::MAX };
+            let to = next(every_mon).min(next(every_out)).min(steps);
+            stages.time("step", || dem.run(comm, to - s));
+            let at = dem.stats.steps;
+            if at % every_mon == 0 || at == steps {
+                rows.push(stages.time("monitor", || row(comm, &dem)));
+            }
+            if let Some(sr) = series.as_mut() {
+                if at % every_out == 0 || at == steps {
+                    stages.time("output", || snapshot(comm, &dem, sr))?;
+                }
+            }
+            if let Some(b) = &bar {
+                b.set_position(at);
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        let csv = out_dir.join(format!("{name}_monitor.csv"));
+        let png = out_dir.join(format!("{name}_energy.png"));
+        let mut failure = String::new();
+        if comm.is_root() {
+            if let Err(e) = write_monitor(&rows, &csv, &png, &name) {
+                failure = e.to_string();
+            }
+        }
+        let all = comm.allgatherv(&failure.bytes().map(|b| b as u64).collect::<Vec<_>>());
+        if !all.is_empty() {
+            let text: String = all.iter().map(|&b| b as u8 as char).collect();
+            return Err(IoError::invalid(&csv, text).into());
+        }
+        let last = rows.last().cloned().unwrap_or_else(|| row(comm, &dem));
+        let ps = &dem.particles;
+        let own = &ps.x[..ps.n_owned];
+        let z_max = comm.max_f64(own.iter().map(|x| x[2]).fold(Real::NEG_INFINITY, Real::max));
+        let z_min = -comm.max_f64(-own.iter().map(|x| x[2]).fold(Real::INFINITY, Real::min));
+        Ok(DemSummary {
+            case: opts.case_path.display().to_string(),
+            steps: dem.stats.steps,
+            time: dem.stats.time,
+            dt: dem.dt,
+            particles: dem.global_count(comm),
+            ranks: comm.size(),
+            threads: rayon::current_num_threads(),
+            kinetic_energy: last.kinetic + last.rotational,
+            contacts: last.contacts,
+            wall_contacts: last.wall_contacts,
+            max_overlap: last.max_overlap,
+            z_min,
+            z_max,
+            rebuilds: dem.stats.rebuilds,
+            checksum: format!("{:016x}", dem.checksum(comm)),
+            output_dir: out_dir.display().to_string(),
+            series: series.map(|s| s.index_path().display().to_string()),
+            monitor_csv: csv.display().to_string(),
+            plot_png: png.display().to_string(),
+            stages: stages.clone(),
+            wall_s: t_start.elapsed().as_secs_f64(),
+        })
+    })
+}
+
+fn snapshot(comm: &Comm, dem: &Dem, series: &mut Series) -> Result<(), Error> {
+    let step = dem.stats.steps;
+    let path = series.file_path(step);
+    dem.write_vtkhdf(comm, &path)
+        .map_err(|e| IoError::invalid(&path, e.to_string()))?;
+    series.record(comm, step, dem.stats.time)?;
+    Ok(())
+}
+
+const HEADER: &str =
+    "step,time,kinetic_energy,rotational_energy,contacts,wall_contacts,max_overlap";
+
+/// The CSV (atomically, `monitor::write_atomic`) and the PNG of the kinetic energy.
+fn write_monitor(rows: &[Row], csv: &Path, png: &Path, name: &str) -> Result<(), IoError> {
+    let mut text = String::from(HEADER);
+    text.push('\n');
+    for r in rows {
+        text.push_str(&format!(
+            "{},{:e},{:e},{:e},{},{},{:e}\n",
+            r.step, r.time, r.kinetic, r.rotational, r.contacts, r.wall_contacts, r.max_overlap
+        ));
+    }
+    super::monitor::write_atomic(csv, &text)?;
+    // A log axis needs positive values: the energy at rest may be exactly 0.
+    let top = rows
+        .iter()
+        .map(|r| r.kinetic + r.rotational)
+        .fold(0.0, Real::max);
+    let floor = if top > 0.0 { 1e-12 * top } else { 1e-300 };
+    let kin: Vec<(Real, Real)> = rows
+        .iter()
+        .map(|r| (r.time, (r.kinetic + r.rotational).max(floor)))
+        .collect();
+    let curves = [Curve {
+        label: "kinetic energy, translation + rotation (octograin)",
+        points: &kin,
+        reference: false,
+    }];
+    plot::write_png(
+        png,
+        &Plot {
+            title: &format!("{name}: kinetic energy"),
+            x_label: "t (s)",
+            y_label: "kinetic energy (J)",
+            curves: &curves,
+            log_y: true,
+        },
+    )
+}

@@ -1,0 +1,499 @@
+//! A `[dem]` case turned into a `dem::Setup`: contact laws, walls and grains.
+//!
+//! Grains are inserted per `[[dem.insert]]` table in file order, each with its own
+//! random stream (`StdRng` seeded with `dem.seed` + table index), so that the same
+//! case gives the same grains on any rank count. Sphere radii follow
+//! `radius_distribution` (rand_distr `Uniform`, `Normal`, `LogNormal`), truncated to
+//! `radius_min..=radius_max` by rejection. A lattice insertion puts centres on a
+//! cubic lattice of pitch `spacing` (default 1.05 × the largest bounding diameter)
+//! from `lo` + r, x fastest; a random insertion draws centres uniformly in the region
+//! shrunk by the bounding radius until the bounding sphere is clear of every grain
+//! placed so far (at most `MAX_TRIES` draws per grain). A stiffness from
+//! `contact_time` is that of the mean grain mass m̄: m_e = m̄/2 for pairs, m̄ on walls.
+
+use std::collections::HashMap;
+
+use rand::{Rng, SeedableRng};
+use rand_distr::{Distribution, LogNormal, Normal, StandardNormal};
+
+use crate::case::{
+    Case, ContactSpec, DemSpec, GrainShape, InsertSpec, Model, Orientation, Placement,
+    RadiusDistribution, WallKind,
+};
+use crate::dem::law::{ContactLaw, Damping, Normal as NormalLaw, Tangential};
+use crate::dem::{Params, Plane, Setup};
+use crate::math::{Real, Vec3};
+use crate::shape::Shape;
+
+/// Draws per grain before a random insertion gives up.
+pub const MAX_TRIES: usize = 1000;
+
+/// What is wrong, as the case checker reports it: key, value, allowed.
+#[derive(Debug)]
+pub struct Bad {
+    pub key: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+fn bad(key: String, value: impl std::fmt::Display, allowed: impl Into<String>) -> Bad {
+    Bad {
+        key,
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+/// The setup and where each grain and wall came from (for error messages).
+pub struct Built {
+    pub setup: Setup,
+    /// `[[dem.insert]]` index of every grain.
+    pub insert_of: Vec<usize>,
+    /// `[[dem.walls]]` index of every plane.
+    pub wall_of: Vec<usize>,
+}
+
+/// The box of `[domain]`: (lo, hi).
+pub fn domain_box(case: &Case) -> (Vec3, Vec3) {
+    let d = &case.domain;
+    let lo = d.origin;
+    let hi = [0, 1, 2].map(|k| lo[k] + d.roots[k] as Real * d.root_size);
+    (lo, hi)
+}
+
+/// Build the setup of the DEM case `case` (it has `[dem]`).
+pub fn build(case: &Case) -> Result<Built, Bad> {
+    let spec = case
+        .dem
+        .as_ref()
+        .ok_or_else(|| bad("dem".into(), "(absent)", "a [dem] table"))?;
+    let (walls, wall_of) = walls(case, spec)?;
+    // Laws need the mean mass: grains first, with a placeholder law.
+    let placeholder = ContactLaw::lammps_hooke_history(1.0, 0.0, 0.0, 0.0, 0.0);
+    let mut setup = Setup::new(Params::new(placeholder, placeholder));
+    setup.walls = walls;
+    let mut insert_of = Vec::new();
+    let r_all = spec
+        .insert
+        .iter()
+        .map(|i| bound_radius(i).map(|(_, hi)| hi))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .fold(0.0, Real::max);
+    let mut placed = Placed::new(2.0 * r_all.max(1e-300));
+    for (k, ins) in spec.insert.iter().enumerate() {
+        let before = setup.particles.len();
+        insert(&mut setup, &mut placed, spec, k, ins)?;
+        insert_of.extend(std::iter::repeat_n(k, setup.particles.len() - before));
+    }
+    let n = setup.particles.len().max(1) as Real;
+    let m_mean = setup.particles.iter().map(|p| p.mass).sum::<Real>() / n;
+    let pair = law(&spec.contact, 0.5 * m_mean);
+    let wall = match &spec.wall_contact {
+        Some(w) => law(w, m_mean),
+        None => pair,
+    };
+    let mut params = Params::new(pair, wall);
+    params.gravity = spec.gravity;
+    params.dt = (spec.dt > 0.0).then_some(spec.dt);
+    params.skin = (spec.skin > 0.0).then_some(spec.skin);
+    params.max_overlap = spec.max_overlap;
+    setup.params = params;
+    Ok(Built {
+        setup,
+        insert_of,
+        wall_of,
+    })
+}
+
+/// The engine's law for `c` (ranges were checked by the case checker).
+pub fn law(c: &ContactSpec, m_e: Real) -> ContactLaw {
+    let e = c.restitution;
+    let linear_kn = || {
+        if c.kn > 0.0 {
+            c.kn
+        } else {
+            let l = ContactLaw::linear_from_contact_time(
+                c.contact_time,
+                m_e,
+                e,
+                Tangential::Frictionless,
+                0.0,
+            );
+            match l.normal {
+                NormalLaw::Linear { kn } => kn,
+                NormalLaw::Hertz { .. } => unreachable!("a linear law"),
+            }
+        }
+    };
+    let (normal, tangential) = match c.model {
+        Model::Hooke => (
+            NormalLaw::Linear { kn: linear_kn() },
+            Tangential::Slider {
+                eta_t: c.tangential_damping,
+            },
+        ),
+        Model::HookeHistory => {
+            let kn = linear_kn();
+            (
+                NormalLaw::Linear { kn },
+                Tangential::History {
+                    kt: c.kt_ratio * kn,
+                    gamma_t: c.tangential_damping,
+                },
+            )
+        }
+        Model::Hertz => (
+            NormalLaw::Hertz { young_eff: c.young },
+            Tangential::Slider {
+                eta_t: c.tangential_damping,
+            },
+        ),
+        Model::Mindlin => (
+            NormalLaw::Hertz { young_eff: c.young },
+            Tangential::Mindlin {
+                shear_modulus_eff: c.shear_modulus,
+                gamma_t: c.tangential_damping,
+            },
+        ),
+    };
+    ContactLaw {
+        normal,
+        damping: Damping::Restitution(e),
+        tangential,
+        mu: c.friction,
+        rolling: c.rolling,
+    }
+}
+
+fn walls(case: &Case, spec: &DemSpec) -> Result<(Vec<Plane>, Vec<usize>), Bad> {
+    let mut out = Vec::new();
+    let mut of = Vec::new();
+    let (dlo, dhi) = domain_box(case);
+    for (k, w) in spec.walls.iter().enumerate() {
+        let at = |key: &str| format!("dem.walls[{k}].{key}");
+        let need3 = |v: Option<Vec3>, key: &str| {
+            v.ok_or_else(|| bad(at(key), "(absent)", format!("required for type = \"{}\"", w.kind.name())))
+        };
+        let before = out.len();
+        match w.kind {
+            WallKind::Plane => {
+                let p = Plane::new(out.len(), need3(w.point, "point")?, need3(w.normal, "normal")?)
+                    .map_err(|e| bad(at("normal"), format!("{:?}", w.normal), e.to_string()))?;
+                out.push(p);
+            }
+            WallKind::Box => {
+                out.extend(Plane::open_box(need3(w.lo, "lo")?, need3(w.hi, "hi")?, w.top));
+            }
+            WallKind::Domain => {
+                for a in 0..3 {
+                    if case.domain.periodic[a] {
+                        continue;
+                    }
+                    out.push(Plane::axis(a, dlo[a], true));
+                    if a < 2 || w.top {
+                        out.push(Plane::axis(a, dhi[a], false));
+                    }
+                }
+            }
+            WallKind::Cylinder => {
+                let radius = w
+                    .radius
+                    .ok_or_else(|| bad(at("radius"), "(absent)", "required for type = \"cylinder\""))?;
+                let span = w
+                    .span
+                    .ok_or_else(|| bad(at("span"), "(absent)", "required for type = \"cylinder\""))?;
+                let p = Plane::cylinder(
+                    out.len(),
+                    need3(w.point, "point")?,
+                    need3(w.axis, "axis")?,
+                    radius,
+                    span,
+                )
+                .map_err(|e| bad(at("radius"), radius, e.to_string()))?;
+                out.push(p);
+            }
+        }
+        of.extend(std::iter::repeat_n(k, out.len() - before));
+    }
+    Ok((out, of))
+}
+
+/// The bounding radius range of the grains of `ins`: (smallest, largest).
+fn bound_radius(ins: &InsertSpec) -> Result<(Real, Real), Bad> {
+    match ins.shape {
+        GrainShape::Sphere => {
+            let (lo, hi) = radius_bounds(ins);
+            Ok((lo, hi))
+        }
+        _ => {
+            let s = shape(ins, usize::MAX)?;
+            let r = s.bounding_radius(0.0);
+            Ok((r, r))
+        }
+    }
+}
+
+/// Truncation bounds of a sphere radius distribution.
+fn radius_bounds(ins: &InsertSpec) -> (Real, Real) {
+    let r = ins.radius.unwrap_or(0.0);
+    let s = ins.radius_sigma.unwrap_or(0.0);
+    match ins.radius_distribution {
+        RadiusDistribution::Constant => (r, r),
+        RadiusDistribution::Uniform => (ins.radius_min.unwrap_or(r), ins.radius_max.unwrap_or(r)),
+        RadiusDistribution::Normal => (
+            ins.radius_min.unwrap_or((r - 3.0 * s).max(0.1 * r)),
+            ins.radius_max.unwrap_or(r + 3.0 * s),
+        ),
+        RadiusDistribution::Lognormal => (
+            ins.radius_min.unwrap_or(r * (-3.0 * s).exp()),
+            ins.radius_max.unwrap_or(r * (3.0 * s).exp()),
+        ),
+    }
+}
+
+/// The shape of a non-spherical insertion (`k` names the table in errors).
+fn shape(ins: &InsertSpec, k: usize) -> Result<Shape, Bad> {
+    let at = |key: &str| format!("dem.insert[{}].{key}", if k == usize::MAX { 0 } else { k });
+    let edge = || {
+        ins.edge
+            .ok_or_else(|| bad(at("edge"), "(absent)", format!("required for shape = \"{}\"", ins.shape.name())))
+    };
+    let s = match ins.shape {
+        GrainShape::Sphere => Ok(Shape::Sphere),
+        GrainShape::Cube => Shape::cube(edge()?),
+        GrainShape::Tetrahedron => Shape::tetrahedron(edge()?),
+        GrainShape::Polyhedron => {
+            let v = ins
+                .vertices
+                .as_ref()
+                .ok_or_else(|| bad(at("vertices"), "(absent)", "required for shape = \"polyhedron\""))?;
+            Shape::convex("polyhedron", v)
+        }
+        GrainShape::Composite => {
+            let p = ins
+                .parts
+                .as_ref()
+                .ok_or_else(|| bad(at("parts"), "(absent)", "required for shape = \"composite\""))?;
+            Shape::composite("composite", p)
+        }
+    };
+    s.map_err(|e| {
+        let key = match ins.shape {
+            GrainShape::Polyhedron => "vertices",
+            GrainShape::Composite => "parts",
+            _ => "edge",
+        };
+        bad(at(key), "(these)", e.to_string())
+    })
+}
+
+/// Bounding spheres placed so far, hashed by cells of the largest diameter.
+struct Placed {
+    cell: Real,
+    map: HashMap<[i64; 3], Vec<(Vec3, Real)>>,
+}
+
+impl Placed {
+    fn new(cell: Real) -> Placed {
+        Placed {
+            cell,
+            map: HashMap::new(),
+        }
+    }
+
+    fn key(&self, x: Vec3) -> [i64; 3] {
+        x.map(|v| (v / self.cell).floor() as i64)
+    }
+
+    fn clear(&self, x: Vec3, r: Real) -> bool {
+        let c = self.key(x);
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    if let Some(list) = self.map.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                        for (y, s) in list {
+                            let d2: Real = (0..3).map(|k| (x[k] - y[k]).powi(2)).sum();
+                            if d2 < (r + s) * (r + s) {
+                                return false;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    fn add(&mut self, x: Vec3, r: Real) {
+        let k = self.key(x);
+        self.map.entry(k).or_default().push((x, r));
+    }
+}
+
+fn insert(
+    setup: &mut Setup,
+    placed: &mut Placed,
+    spec: &DemSpec,
+    k: usize,
+    ins: &InsertSpec,
+) -> Result<(), Bad> {
+    let at = |key: &str| format!("dem.insert[{k}].{key}");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(spec.seed.wrapping_add(k as u64));
+    let sid = match ins.shape {
+        GrainShape::Sphere => None,
+        _ => Some(setup.add_shape(shape(ins, k)?)),
+    };
+    let (r_lo, r_hi) = bound_radius(ins)?;
+    let n = ins.count as usize;
+    let radii: Vec<Real> = match ins.shape {
+        GrainShape::Sphere => sphere_radii(ins, n, &mut rng).map_err(|w| bad(at("radius_distribution"), "(this)", w))?,
+        _ => vec![r_hi; n],
+    };
+    let lo = ins.lo;
+    let hi = ins.hi;
+    let centres: Vec<Vec3> = match ins.method {
+        Placement::Lattice => {
+            let s = if ins.spacing > 0.0 {
+                ins.spacing
+            } else {
+                1.05 * 2.0 * r_hi
+            };
+            let per = [0, 1, 2].map(|a| {
+                let room = hi[a] - lo[a] - 2.0 * r_hi;
+                if room < 0.0 {
+                    0
+                } else {
+                    (room / s).floor() as usize + 1
+                }
+            });
+            let fit = per[0] * per[1] * per[2];
+            if fit < n {
+                return Err(bad(
+                    at("count"),
+                    n,
+                    format!(
+                        "at most {fit} grains fit on the lattice of pitch {s:e} m in lo..hi ({} x {} x {})",
+                        per[0], per[1], per[2]
+                    ),
+                ));
+            }
+            (0..n)
+                .map(|j| {
+                    let (i, jj, l) = (j % per[0], (j / per[0]) % per[1], j / (per[0] * per[1]));
+                    [
+                        lo[0] + r_hi + i as Real * s,
+                        lo[1] + r_hi + jj as Real * s,
+                        lo[2] + r_hi + l as Real * s,
+                    ]
+                })
+                .collect()
+        }
+        Placement::Random => {
+            let mut out = Vec::with_capacity(n);
+            for (j, &r) in radii.iter().enumerate() {
+                let mut ok = None;
+                for _ in 0..MAX_TRIES {
+                    let x = [0, 1, 2].map(|a| {
+                        let (a0, a1) = (lo[a] + r, hi[a] - r);
+                        if a1 > a0 {
+                            rng.random_range(a0..a1)
+                        } else {
+                            0.5 * (lo[a] + hi[a])
+                        }
+                    });
+                    if placed.clear(x, r) {
+                        ok = Some(x);
+                        break;
+                    }
+                }
+                let Some(x) = ok else {
+                    return Err(bad(
+                        at("count"),
+                        n,
+                        format!(
+                            "a random insertion that fits: only {j} grains were placed clear of the others in lo..hi ({MAX_TRIES} draws for the next): enlarge the region or lower the count"
+                        ),
+                    ));
+                };
+                placed.add(x, r);
+                out.push(x);
+            }
+            out
+        }
+    };
+    let _ = r_lo;
+    for (j, x) in centres.into_iter().enumerate() {
+        if ins.method == Placement::Lattice {
+            placed.add(x, radii[j]);
+        }
+        let jit = ins.velocity_jitter;
+        let v = [0, 1, 2].map(|a| {
+            ins.velocity[a]
+                + if jit > 0.0 {
+                    rng.random_range(-jit..jit)
+                } else {
+                    0.0
+                }
+        });
+        match sid {
+            None => {
+                setup.add_sphere(x, v, radii[j], ins.density);
+            }
+            Some(id) => {
+                let q = match ins.orientation {
+                    Orientation::Fixed => [1.0, 0.0, 0.0, 0.0],
+                    Orientation::Random => random_quaternion(&mut rng),
+                };
+                setup.add_body(id, x, v, q, ins.density);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A uniformly random rotation: a normalised 4-vector of standard normals.
+fn random_quaternion(rng: &mut impl Rng) -> [Real; 4] {
+    let q: [Real; 4] = [0; 4].map(|_| StandardNormal.sample(rng));
+    let m = q.iter().map(|c| c * c).sum::<Real>().sqrt();
+    q.map(|c| c / m)
+}
+
+fn sphere_radii(ins: &InsertSpec, n: usize, rng: &mut impl Rng) -> Result<Vec<Real>, String> {
+    let (lo, hi) = radius_bounds(ins);
+    let r = ins.radius.unwrap_or(0.0);
+    let s = ins.radius_sigma.unwrap_or(0.0);
+    let draw = |rng: &mut dyn FnMut() -> Real| -> Result<Real, String> {
+        for _ in 0..MAX_TRIES {
+            let x = rng();
+            if x >= lo && x <= hi {
+                return Ok(x);
+            }
+        }
+        Err(format!(
+            "a distribution with mass in radius_min..=radius_max = {lo:e}..={hi:e} m"
+        ))
+    };
+    let mut out = Vec::with_capacity(n);
+    match ins.radius_distribution {
+        RadiusDistribution::Constant => out.resize(n, r),
+        RadiusDistribution::Uniform => {
+            for _ in 0..n {
+                out.push(if hi > lo { rng.random_range(lo..=hi) } else { lo });
+            }
+        }
+        RadiusDistribution::Normal => {
+            let d = Normal::new(r, s).map_err(|e| e.to_string())?;
+            for _ in 0..n {
+                out.push(draw(&mut || d.sample(rng))?);
+            }
+        }
+        RadiusDistribution::Lognormal => {
+            let d = LogNormal::new(r.ln(), s).map_err(|e| e.to_string())?;
+            for _ in 0..n {
+                out.push(draw(&mut || d.sample(rng))?);
+            }
+        }
+    }
+    Ok(out)
+}
