@@ -4,7 +4,9 @@
 //! time step) after a check that every grain starts inside every wall. Each
 //! failure names the line and the key (`dem.insert[2]` for a grain of that table).
 
-use super::dem::{ContactSpec, DemSpec, GrainShape, Model, Placement, RadiusDistribution, WallKind};
+use super::dem::{
+    ContactSpec, DemSpec, GrainShape, Model, Placement, RadiusDistribution, WallKind,
+};
 use super::error::CaseError;
 use super::spec::Case;
 use super::validate::{list, real, Checker};
@@ -18,7 +20,10 @@ pub const MAX_COUNT: u32 = 10_000_000;
 pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
     for (key, instead) in [
         ("poisson", "a DEM case has no [poisson] table"),
-        ("flow", "a DEM case has no [flow] table (no fluid coupling from a case file yet)"),
+        (
+            "flow",
+            "a DEM case has no [flow] table (no fluid coupling from a case file yet)",
+        ),
         ("run.dt", "not in a DEM case: see dem.dt"),
         ("run.adapt_every", "not in a DEM case (no mesh is adapted)"),
         (
@@ -57,7 +62,12 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
         real(d.max_overlap),
         None,
     )?;
-    c.ensure(d.monitor_every >= 1, "dem.monitor_every", d.monitor_every, None)?;
+    c.ensure(
+        d.monitor_every >= 1,
+        "dem.monitor_every",
+        d.monitor_every,
+        None,
+    )?;
     c.finite3("dem.gravity", &d.gravity)?;
     if !c.index.contains("dem.contact") {
         return Err(CaseError::MissingKey {
@@ -99,7 +109,13 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
                 return Err(c.error(c.index.line_of(&at(key)), &at(key), value, why));
             }
         }
-        for (key, v) in [("point", w.point), ("normal", w.normal), ("lo", w.lo), ("hi", w.hi), ("axis", w.axis)] {
+        for (key, v) in [
+            ("point", w.point),
+            ("normal", w.normal),
+            ("lo", w.lo),
+            ("hi", w.hi),
+            ("axis", w.axis),
+        ] {
             if let Some(v) = v {
                 c.finite3(&at(key), &v)?;
             }
@@ -116,14 +132,22 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
             c.positive(&at("radius"), r)?;
         }
         if let Some(s) = w.span {
-            c.ensure(s[0].is_finite() && s[1].is_finite() && s[0] < s[1], &at("span"), list(&s), None)?;
+            c.ensure(
+                s[0].is_finite() && s[1].is_finite() && s[0] < s[1],
+                &at("span"),
+                list(&s),
+                None,
+            )?;
         }
         if w.top && !matches!(w.kind, WallKind::Box | WallKind::Domain) {
             return Err(c.error(
                 c.index.line_of(&at("top")),
                 &at("top"),
                 "true",
-                format!("only for type = \"box\" or \"domain\", not \"{}\"", w.kind.name()),
+                format!(
+                    "only for type = \"box\" or \"domain\", not \"{}\"",
+                    w.kind.name()
+                ),
             ));
         }
     }
@@ -137,7 +161,12 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
     }
     for (k, ins) in d.insert.iter().enumerate() {
         let at = |key: &str| format!("dem.insert[{k}].{key}");
-        c.ensure((1..=MAX_COUNT).contains(&ins.count), &at("count"), ins.count, None)?;
+        c.ensure(
+            (1..=MAX_COUNT).contains(&ins.count),
+            &at("count"),
+            ins.count,
+            None,
+        )?;
         c.positive(&at("density"), ins.density)?;
         c.finite3(&at("lo"), &ins.lo)?;
         c.finite3(&at("hi"), &ins.hi)?;
@@ -147,7 +176,12 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
             list(&ins.hi),
             Some(format!("lo = {}", list(&ins.lo))),
         )?;
-        c.ensure(ins.spacing.is_finite() && ins.spacing >= 0.0, &at("spacing"), real(ins.spacing), None)?;
+        c.ensure(
+            ins.spacing.is_finite() && ins.spacing >= 0.0,
+            &at("spacing"),
+            real(ins.spacing),
+            None,
+        )?;
         if ins.method == Placement::Random && c.index.contains(&at("spacing")) {
             return Err(c.error(
                 c.index.line_of(&at("spacing")),
@@ -165,7 +199,13 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
         )?;
         let sphere = ins.shape == GrainShape::Sphere;
         let own: &[&str] = match ins.shape {
-            GrainShape::Sphere => &["radius", "radius_distribution", "radius_min", "radius_max", "radius_sigma"],
+            GrainShape::Sphere => &[
+                "radius",
+                "radius_distribution",
+                "radius_min",
+                "radius_max",
+                "radius_sigma",
+            ],
             GrainShape::Cube | GrainShape::Tetrahedron => &["edge", "orientation"],
             GrainShape::Polyhedron => &["vertices", "orientation"],
             GrainShape::Composite => &["parts", "orientation"],
@@ -227,7 +267,12 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
                 }
             }
             if let (Some(lo), Some(hi)) = (ins.radius_min, ins.radius_max) {
-                c.ensure(lo <= hi, &at("radius_max"), real(hi), Some(format!("radius_min = {lo:?}")))?;
+                c.ensure(
+                    lo <= hi,
+                    &at("radius_max"),
+                    real(hi),
+                    Some(format!("radius_min = {lo:?}")),
+                )?;
             }
         }
     }
@@ -271,7 +316,9 @@ fn contact(c: &Checker, table: &str, s: &ContactSpec) -> Result<(), CaseError> {
                 c.line_for(&[&key, table]),
                 &key,
                 "0.0",
-                format!("a positive stiffness: {table}.kn > 0 (N/m) or {table}.contact_time > 0 (s)"),
+                format!(
+                    "a positive stiffness: {table}.kn > 0 (N/m) or {table}.contact_time > 0 (s)"
+                ),
             ));
         }
         if s.kn > 0.0 && s.contact_time > 0.0 {
@@ -282,7 +329,12 @@ fn contact(c: &Checker, table: &str, s: &ContactSpec) -> Result<(), CaseError> {
                 format!("either {table}.kn or {table}.contact_time, not both"),
             ));
         }
-        c.ensure(s.kt_ratio.is_finite() && s.kt_ratio >= 0.0, &at("kt_ratio"), real(s.kt_ratio), None)?;
+        c.ensure(
+            s.kt_ratio.is_finite() && s.kt_ratio >= 0.0,
+            &at("kt_ratio"),
+            real(s.kt_ratio),
+            None,
+        )?;
     } else {
         c.positive(&at("young"), s.young)?;
         if s.model == Model::Mindlin {
@@ -354,9 +406,10 @@ fn grains(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
     let text = err.to_string();
     let (key, value): (String, String) = match &err {
         DemError::Overlap { a, b, .. } => (ins_key(*a), format!("(grains {a} and {b})")),
-        DemError::WallOverlap { id, wall, .. } => {
-            (ins_key(*id), format!("(grain {id} in {})", wall_name(*wall)))
-        }
+        DemError::WallOverlap { id, wall, .. } => (
+            ins_key(*id),
+            format!("(grain {id} in {})", wall_name(*wall)),
+        ),
         DemError::UnstableDt { dt, which, .. } => {
             if c.index.contains("dem.dt") {
                 ("dem.dt".into(), real(*dt))
@@ -366,7 +419,9 @@ fn grains(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
                 (stiff_key("dem.contact"), "(this stiffness)".into())
             }
         }
-        DemError::BadParameter { law, key, value, .. } => {
+        DemError::BadParameter {
+            law, key, value, ..
+        } => {
             let table = if law.starts_with("wall") && d.wall_contact.is_some() {
                 "dem.wall_contact"
             } else {
@@ -376,7 +431,14 @@ fn grains(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
                 "young_eff" => "young",
                 "e" => "restitution",
                 "mu" => "friction",
-                "skin" => return Err(c.error(c.index.line_of("dem.skin"), "dem.skin", real(*value), text)),
+                "skin" => {
+                    return Err(c.error(
+                        c.index.line_of("dem.skin"),
+                        "dem.skin",
+                        real(*value),
+                        text,
+                    ))
+                }
                 other => other,
             };
             (format!("{table}.{k}"), real(*value))
@@ -385,5 +447,10 @@ fn grains(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
     };
     let allowed: Real = d.max_overlap;
     let _ = allowed;
-    Err(c.error(c.index.line_of(&key), &key, value, format!("a start the engine accepts: {text}")))
+    Err(c.error(
+        c.index.line_of(&key),
+        &key,
+        value,
+        format!("a start the engine accepts: {text}"),
+    ))
 }

@@ -248,10 +248,120 @@ fn a_case_survives_serialisation() {
     assert_eq!(back, c);
 }
 
+/// A DEM case of spheres with every sphere and law key written.
+const FULL_DEM_SPHERES: &str = r#"
+version = 1
+[domain]
+roots = [1, 1, 1]
+root_size = 0.1
+[dem]
+end_time = 0.01
+dt = 1e-6
+gravity = [0.0, 0.0, -9.81]
+skin = 1e-4
+max_overlap = 0.05
+seed = 3
+monitor_every = 10
+[dem.contact]
+model = "hooke/history"
+contact_time = 1e-4
+kt_ratio = 0.3
+restitution = 0.8
+friction = 0.4
+rolling = 0.01
+tangential_damping = 10.0
+[dem.wall_contact]
+model = "mindlin"
+young = 1e7
+shear_modulus = 4e6
+restitution = 0.7
+friction = 0.3
+[[dem.walls]]
+type = "domain"
+top = true
+[[dem.walls]]
+type = "cylinder"
+point = [0.05, 0.05, 0.0]
+axis = [0.0, 0.0, 1.0]
+radius = 0.05
+span = [0.0, 0.1]
+[[dem.insert]]
+shape = "sphere"
+count = 20
+density = 2000.0
+radius = 1e-3
+radius_distribution = "normal"
+radius_sigma = 1e-4
+radius_min = 8e-4
+radius_max = 1.2e-3
+lo = [0.03, 0.03, 0.01]
+hi = [0.07, 0.07, 0.05]
+method = "random"
+velocity = [0.0, 0.0, -0.1]
+velocity_jitter = 0.01
+[run]
+steps = 100
+[output]
+every = 10
+"#;
+
+/// A DEM case of non-spherical grains: every shape and wall key.
+const FULL_DEM_SHAPES: &str = r#"
+version = 1
+[domain]
+roots = [1, 1, 1]
+root_size = 0.1
+[dem]
+end_time = 0.01
+[dem.contact]
+model = "hooke"
+kn = 1000.0
+[[dem.walls]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[dem.walls]]
+type = "box"
+lo = [0.0, 0.0, 0.0]
+hi = [0.1, 0.1, 0.1]
+[[dem.insert]]
+shape = "cube"
+edge = 0.005
+count = 4
+lo = [0.01, 0.01, 0.01]
+hi = [0.09, 0.09, 0.02]
+method = "lattice"
+spacing = 0.01
+orientation = "fixed"
+[[dem.insert]]
+shape = "polyhedron"
+vertices = [[0.0, 0.0, 0.0], [0.004, 0.0, 0.0], [0.0, 0.004, 0.0], [0.0, 0.0, 0.004]]
+count = 2
+lo = [0.01, 0.01, 0.04]
+hi = [0.09, 0.09, 0.05]
+[[dem.insert]]
+shape = "composite"
+parts = [[[0.0, 0.0, 0.0], [0.002, 0.0, 0.0], [0.0, 0.002, 0.0], [0.0, 0.0, 0.002]], [[0.002, 0.0, 0.0], [0.004, 0.0, 0.0], [0.002, 0.002, 0.0], [0.002, 0.0, 0.002]]]
+count = 2
+lo = [0.01, 0.01, 0.06]
+hi = [0.09, 0.09, 0.07]
+[[dem.insert]]
+shape = "tetrahedron"
+edge = 0.004
+count = 2
+lo = [0.01, 0.01, 0.08]
+hi = [0.09, 0.09, 0.09]
+"#;
+
 #[test]
 fn every_schema_key_is_documented_and_every_documented_key_exists() {
     let mut paths = Vec::new();
-    for (text, file) in [(FULL, "full.toml"), (FULL_FLOW, "flow.toml")] {
+    for (text, file) in [
+        (FULL, "full.toml"),
+        (FULL_FLOW, "flow.toml"),
+        (FULL_DEM_SPHERES, "dem_spheres.toml"),
+        (FULL_DEM_SHAPES, "dem_shapes.toml"),
+    ] {
         let value = toml::Value::try_from(parse(text, file).unwrap()).unwrap();
         collect_paths("", &value, &mut paths);
     }

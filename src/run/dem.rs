@@ -60,7 +60,11 @@ impl std::fmt::Display for DemSummary {
             "kinetic energy {:.6e} J; {} contacts, {} wall contacts; largest overlap {:.3e} of the radius",
             self.kinetic_energy, self.contacts, self.wall_contacts, self.max_overlap
         )?;
-        writeln!(f, "centres between z = {:.6e} and {:.6e} m", self.z_min, self.z_max)?;
+        writeln!(
+            f,
+            "centres between z = {:.6e} and {:.6e} m",
+            self.z_min, self.z_max
+        )?;
         writeln!(f, "checksum {}", self.checksum)?;
         writeln!(f, "stages:")?;
         write!(f, "{}", self.stages)?;

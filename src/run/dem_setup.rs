@@ -173,17 +173,31 @@ fn walls(case: &Case, spec: &DemSpec) -> Result<(Vec<Plane>, Vec<usize>), Bad> {
     for (k, w) in spec.walls.iter().enumerate() {
         let at = |key: &str| format!("dem.walls[{k}].{key}");
         let need3 = |v: Option<Vec3>, key: &str| {
-            v.ok_or_else(|| bad(at(key), "(absent)", format!("required for type = \"{}\"", w.kind.name())))
+            v.ok_or_else(|| {
+                bad(
+                    at(key),
+                    "(absent)",
+                    format!("required for type = \"{}\"", w.kind.name()),
+                )
+            })
         };
         let before = out.len();
         match w.kind {
             WallKind::Plane => {
-                let p = Plane::new(out.len(), need3(w.point, "point")?, need3(w.normal, "normal")?)
-                    .map_err(|e| bad(at("normal"), format!("{:?}", w.normal), e.to_string()))?;
+                let p = Plane::new(
+                    out.len(),
+                    need3(w.point, "point")?,
+                    need3(w.normal, "normal")?,
+                )
+                .map_err(|e| bad(at("normal"), format!("{:?}", w.normal), e.to_string()))?;
                 out.push(p);
             }
             WallKind::Box => {
-                out.extend(Plane::open_box(need3(w.lo, "lo")?, need3(w.hi, "hi")?, w.top));
+                out.extend(Plane::open_box(
+                    need3(w.lo, "lo")?,
+                    need3(w.hi, "hi")?,
+                    w.top,
+                ));
             }
             WallKind::Domain => {
                 for a in 0..3 {
@@ -197,12 +211,12 @@ fn walls(case: &Case, spec: &DemSpec) -> Result<(Vec<Plane>, Vec<usize>), Bad> {
                 }
             }
             WallKind::Cylinder => {
-                let radius = w
-                    .radius
-                    .ok_or_else(|| bad(at("radius"), "(absent)", "required for type = \"cylinder\""))?;
-                let span = w
-                    .span
-                    .ok_or_else(|| bad(at("span"), "(absent)", "required for type = \"cylinder\""))?;
+                let radius = w.radius.ok_or_else(|| {
+                    bad(at("radius"), "(absent)", "required for type = \"cylinder\"")
+                })?;
+                let span = w.span.ok_or_else(|| {
+                    bad(at("span"), "(absent)", "required for type = \"cylinder\"")
+                })?;
                 let p = Plane::cylinder(
                     out.len(),
                     need3(w.point, "point")?,
@@ -256,25 +270,36 @@ fn radius_bounds(ins: &InsertSpec) -> (Real, Real) {
 fn shape(ins: &InsertSpec, k: usize) -> Result<Shape, Bad> {
     let at = |key: &str| format!("dem.insert[{}].{key}", if k == usize::MAX { 0 } else { k });
     let edge = || {
-        ins.edge
-            .ok_or_else(|| bad(at("edge"), "(absent)", format!("required for shape = \"{}\"", ins.shape.name())))
+        ins.edge.ok_or_else(|| {
+            bad(
+                at("edge"),
+                "(absent)",
+                format!("required for shape = \"{}\"", ins.shape.name()),
+            )
+        })
     };
     let s = match ins.shape {
         GrainShape::Sphere => Ok(Shape::Sphere),
         GrainShape::Cube => Shape::cube(edge()?),
         GrainShape::Tetrahedron => Shape::tetrahedron(edge()?),
         GrainShape::Polyhedron => {
-            let v = ins
-                .vertices
-                .as_ref()
-                .ok_or_else(|| bad(at("vertices"), "(absent)", "required for shape = \"polyhedron\""))?;
+            let v = ins.vertices.as_ref().ok_or_else(|| {
+                bad(
+                    at("vertices"),
+                    "(absent)",
+                    "required for shape = \"polyhedron\"",
+                )
+            })?;
             Shape::convex("polyhedron", v)
         }
         GrainShape::Composite => {
-            let p = ins
-                .parts
-                .as_ref()
-                .ok_or_else(|| bad(at("parts"), "(absent)", "required for shape = \"composite\""))?;
+            let p = ins.parts.as_ref().ok_or_else(|| {
+                bad(
+                    at("parts"),
+                    "(absent)",
+                    "required for shape = \"composite\"",
+                )
+            })?;
             Shape::composite("composite", p)
         }
     };
@@ -347,7 +372,8 @@ fn insert(
     let (r_lo, r_hi) = bound_radius(ins)?;
     let n = ins.count as usize;
     let radii: Vec<Real> = match ins.shape {
-        GrainShape::Sphere => sphere_radii(ins, n, &mut rng).map_err(|w| bad(at("radius_distribution"), "(this)", w))?,
+        GrainShape::Sphere => sphere_radii(ins, n, &mut rng)
+            .map_err(|w| bad(at("radius_distribution"), "(this)", w))?,
         _ => vec![r_hi; n],
     };
     let lo = ins.lo;
@@ -479,7 +505,11 @@ fn sphere_radii(ins: &InsertSpec, n: usize, rng: &mut impl Rng) -> Result<Vec<Re
         RadiusDistribution::Constant => out.resize(n, r),
         RadiusDistribution::Uniform => {
             for _ in 0..n {
-                out.push(if hi > lo { rng.random_range(lo..=hi) } else { lo });
+                out.push(if hi > lo {
+                    rng.random_range(lo..=hi)
+                } else {
+                    lo
+                });
             }
         }
         RadiusDistribution::Normal => {

@@ -201,7 +201,15 @@ pub fn run_cubes(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Report,
     let mut wall = pair;
     wall.normal = crate::dem::Normal::Linear { kn: 0.25 * kn };
     wall.tangential = tangential(0.25 * kn);
-    let p = pour(comm, n, side, Some(cube), (pair, wall), 1.0, file.as_deref())?;
+    let p = pour(
+        comm,
+        n,
+        side,
+        Some(cube),
+        (pair, wall),
+        1.0,
+        file.as_deref(),
+    )?;
     let settled = p.kinetic_per_grain < 1e-6 * RHO * D.powi(3) * 9.81 * D;
     let checks = vec![Check::new(
         format!("{n} cubes: settled (kinetic energy per grain < 1e-6 m g d)"),
