@@ -5,8 +5,9 @@
 //! time step and the end time. `octograin run` advances it to `dem.end_time` (at most
 //! `run.steps` steps when that key is written), writing VTKHDF PolyData every
 //! `output.every` steps and a monitor (kinetic energy, contacts, largest overlap)
-//! every `dem.monitor_every` steps. The `[domain]` box gives the periodic axes and
-//! the `"domain"` wall; `[mesh]` is not needed.
+//! every `dem.monitor_every` steps. The `[domain]` box gives the periodic axes (the
+//! grains wrap around them, `dem::domain`) and the `"domain"` walls (its faces on
+//! the other axes); `[mesh]` is not needed.
 //!
 //! Every table is read flat (all keys optional for serde) and checked in
 //! `validate.rs`, which also builds the grains and runs the engine's own start-up

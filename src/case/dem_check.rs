@@ -11,7 +11,6 @@ use super::error::CaseError;
 use super::spec::Case;
 use super::validate::{list, real, Checker};
 use crate::dem::DemError;
-use crate::math::Real;
 use crate::parallel::Comm;
 
 /// Largest `dem.insert[].count`.
@@ -34,15 +33,6 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
         if c.index.contains(key) {
             return Err(c.error(c.index.line_of(key), key, "(set)", instead.to_string()));
         }
-    }
-    if case.domain.periodic.iter().any(|&p| p) {
-        return Err(c.error(
-            c.index.line_of("domain.periodic"),
-            "domain.periodic",
-            list(&case.domain.periodic),
-            "[false, false, false] in a DEM case: periodic DEM boundaries are not supported yet"
-                .into(),
-        ));
     }
     if !c.index.contains("dem.end_time") {
         return Err(CaseError::MissingKey {
@@ -443,10 +433,11 @@ fn grains(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError> {
             };
             (format!("{table}.{k}"), real(*value))
         }
+        DemError::Unsupported(m) if m.starts_with("periodic axis") => {
+            ("domain.periodic".into(), list(&case.domain.periodic))
+        }
         _ => ("dem".into(), "(this case)".into()),
     };
-    let allowed: Real = d.max_overlap;
-    let _ = allowed;
     Err(c.error(
         c.index.line_of(&key),
         &key,

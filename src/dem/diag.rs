@@ -101,8 +101,11 @@ impl Dem {
         let mut pairs = 0u64;
         for (k, p) in self.list.pairs.iter().enumerate() {
             if self.list.touching(k) {
-                // Count a shared pair on the rank owning its lower-id body.
-                if (p[0] as usize) < n {
+                // Count a shared pair on the rank owning its lower-id body; a pair
+                // with a periodic image, where the grain's own id is the lower.
+                let (ga, gb) = (ps.gid[p[0] as usize], ps.gid[p[1] as usize]);
+                let image = gb != super::domain::base_gid(gb);
+                if (p[0] as usize) < n && (!image || ga < super::domain::base_gid(gb)) {
                     pairs += 1;
                 }
             }

@@ -6,6 +6,19 @@
 //! belongs to the rank owning the cell of its centre; it migrates at a rebuild. A
 //! particle is a ghost on every other rank owning one of the 27 cells around its own
 //! (a cell is at least one interaction range wide). One rank is the same code path.
+//!
+//! Periodic axes (`Params::periodic`, box lo..hi of length L): at each rebuild the
+//! owned positions are wrapped into lo..hi before they are keyed, so a grain that
+//! crossed a periodic side migrates to the owner of its new cell. A grain within one
+//! cell of a periodic side also has an image at x ± L (every combination over the
+//! periodic axes it is near: up to 7), sent as a ghost — to this rank too — to every
+//! rank owning a cell around the image. An image's global id is the grain's with
+//! the shift code (1..=27) in the bits from `IMAGE_SHIFT` up, so images sort after
+//! every grain, its pair keys (and tangential histories) are distinct from the
+//! direct pair's, and every sum keeps an order independent of the rank count. The
+//! pair (i, image of j) gives the force on i, the pair (j, image of i) the one on j:
+//! the same arithmetic on any number of ranks. L > 2 cells (checked in `Dem::new`)
+//! keeps a grain from meeting both a partner and its image.
 
 use super::broad::{Grid, History, PairList};
 use super::particles::{Particle, ParticleSet};
@@ -20,6 +33,32 @@ pub(crate) const RECORD: usize = 20;
 const REFRESH: usize = 13;
 /// f64 words of one pair history (gid a, gid b, shear).
 const HISTORY: usize = 5;
+/// The bit where a periodic image's shift code starts in its global id.
+pub const IMAGE_SHIFT: u32 = 56;
+/// The grain's own global id of a ghost that may be a periodic image.
+#[inline]
+pub fn base_gid(gid: u64) -> u64 {
+    gid & ((1u64 << IMAGE_SHIFT) - 1)
+}
+
+/// The shift code (1..=27, 14 = none) of the shift s ∈ {−1, 0, 1}³ (in box lengths).
+fn code_of(s: [i8; 3]) -> u8 {
+    (1 + (s[0] + 1) + 3 * (s[1] + 1) + 9 * (s[2] + 1)) as u8
+}
+
+/// `x` moved by the shift of `code` (the one expression for images and refreshes).
+#[inline]
+fn shifted(x: Vec3, code: u8, per: &[Option<[Real; 2]>; 3]) -> Vec3 {
+    let c = code as i32 - 1;
+    let s = [c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1];
+    let mut y = x;
+    for a in 0..3 {
+        if let (Some([lo, hi]), true) = (per[a], s[a] != 0) {
+            y[a] = x[a] + s[a] as Real * (hi - lo);
+        }
+    }
+    y
+}
 
 /// Who owns which cells and which particles go where as ghosts.
 #[derive(Default)]
@@ -28,6 +67,8 @@ pub struct Decomposition {
     pub splits: Vec<u64>,
     /// Local indices of owned particles sent to each rank as ghosts.
     pub send: Vec<Vec<u32>>,
+    /// The periodic shift code of each of those (14: none).
+    pub shift: Vec<Vec<u8>>,
 }
 
 impl Decomposition {
@@ -77,7 +118,8 @@ impl Dem {
         let mut old = self.histories();
         old.extend(extra);
         self.particles.truncate_ghosts();
-        let grid = global_grid(comm, &self.particles, self.skin);
+        self.wrap_periodic();
+        let grid = global_grid(comm, &self.particles, self.skin, &self.params.periodic);
         let keys: Vec<u64> = self.particles.x.iter().map(|&x| grid.key(x)).collect();
         self.decomp.splits = partition(comm, &keys);
         let keys = self.migrate(comm, &grid, keys, &mut old);
@@ -112,6 +154,29 @@ impl Dem {
             .collect();
         self.stats.rebuilds += 1;
         self.stats.t_rebuild += t0.elapsed().as_secs_f64();
+    }
+
+    /// Wrap owned positions into the box along periodic axes (only those outside it
+    /// change).
+    fn wrap_periodic(&mut self) {
+        let per = self.params.periodic;
+        if per.iter().all(|p| p.is_none()) {
+            return;
+        }
+        let ps = &mut self.particles;
+        for x in &mut ps.x[..ps.n_owned] {
+            for a in 0..3 {
+                if let Some([lo, hi]) = per[a] {
+                    if x[a] < lo || x[a] >= hi {
+                        let mut y = lo + (x[a] - lo).rem_euclid(hi - lo);
+                        if y >= hi {
+                            y = lo;
+                        }
+                        x[a] = y;
+                    }
+                }
+            }
+        }
     }
 
     /// Send every owned particle whose cell another rank owns there, with its wall
@@ -222,36 +287,69 @@ impl Dem {
         ps.x.iter().map(|&x| grid.key(x)).collect()
     }
 
-    /// Copy every owned particle to the other ranks owning a cell around it.
+    /// Copy every owned particle to the other ranks owning a cell around it, and
+    /// every periodic image to every rank (this one too) owning a cell around it.
     fn make_ghosts(&mut self, comm: &Comm, grid: &Grid) {
         let n_ranks = comm.size();
+        let per = self.params.periodic;
+        let periodic = per.iter().any(|p| p.is_some());
         self.decomp.send = vec![Vec::new(); n_ranks];
-        if n_ranks == 1 {
+        self.decomp.shift = vec![Vec::new(); n_ranks];
+        if n_ranks == 1 && !periodic {
             return;
         }
         let me = comm.rank();
+        let reach = grid.cell;
         let ps = &mut self.particles;
         let mut around = Vec::new();
         let mut to: Vec<usize> = Vec::new();
         let mut bufs: Vec<Vec<f64>> = vec![Vec::new(); n_ranks];
         for i in 0..ps.n_owned {
-            grid.around(grid.coords(ps.x[i]), &mut around);
-            to.clear();
-            to.extend(
-                around
-                    .iter()
-                    .map(|&k| self.decomp.owner(k))
-                    .filter(|&r| r != me),
-            );
-            to.sort_unstable();
-            to.dedup();
-            // A ghost carries the predicted velocities: the kernels read only those.
-            let mut g = ps.get(i);
-            g.v = ps.vp[i];
-            g.w = ps.wp[i];
-            for &r in &to {
-                self.decomp.send[r].push(i as u32);
-                pack(&g, &mut bufs[r]);
+            // Shifts per axis: none, and ±1 box length near a periodic side.
+            let x = ps.x[i];
+            let opts: [Vec<i8>; 3] = [0, 1, 2].map(|a| {
+                let mut o = vec![0i8];
+                if let Some([lo, hi]) = per[a] {
+                    if x[a] - lo < reach {
+                        o.push(1);
+                    }
+                    if hi - x[a] < reach {
+                        o.push(-1);
+                    }
+                }
+                o
+            });
+            for &s2 in &opts[2] {
+                for &s1 in &opts[1] {
+                    for &s0 in &opts[0] {
+                        let image = (s0, s1, s2) != (0, 0, 0);
+                        let code = code_of([s0, s1, s2]);
+                        let xs = shifted(x, code, &per);
+                        grid.around(grid.coords(xs), &mut around);
+                        to.clear();
+                        to.extend(
+                            around
+                                .iter()
+                                .map(|&k| self.decomp.owner(k))
+                                .filter(|&r| image || r != me),
+                        );
+                        to.sort_unstable();
+                        to.dedup();
+                        // A ghost carries the predicted velocities: the kernels read only those.
+                        let mut g = ps.get(i);
+                        g.v = ps.vp[i];
+                        g.w = ps.wp[i];
+                        g.x = xs;
+                        if image {
+                            g.gid |= (code as u64) << IMAGE_SHIFT;
+                        }
+                        for &r in &to {
+                            self.decomp.send[r].push(i as u32);
+                            self.decomp.shift[r].push(code);
+                            pack(&g, &mut bufs[r]);
+                        }
+                    }
+                }
             }
         }
         for buf in comm.alltoallv(&bufs) {
@@ -263,7 +361,8 @@ impl Dem {
 
     /// Refresh the ghosts' positions, velocities and orientations (every step).
     pub(crate) fn refresh_ghosts(&mut self, comm: &Comm) {
-        if comm.size() == 1 {
+        let per = self.params.periodic;
+        if comm.size() == 1 && per.iter().all(|p| p.is_none()) {
             return;
         }
         let ps = &mut self.particles;
@@ -271,11 +370,12 @@ impl Dem {
             .decomp
             .send
             .iter()
-            .map(|list| {
+            .zip(&self.decomp.shift)
+            .map(|(list, shift)| {
                 let mut b = Vec::with_capacity(list.len() * REFRESH);
-                for &i in list {
+                for (&i, &code) in list.iter().zip(shift) {
                     let i = i as usize;
-                    b.extend_from_slice(&ps.x[i]);
+                    b.extend_from_slice(&shifted(ps.x[i], code, &per));
                     b.extend_from_slice(&ps.vp[i]);
                     b.extend_from_slice(&ps.wp[i]);
                     b.extend_from_slice(&ps.q[i]);
@@ -296,8 +396,9 @@ impl Dem {
     }
 }
 
-/// The cell grid from the global extent of the particles.
-fn global_grid(comm: &Comm, ps: &ParticleSet, skin: Real) -> Grid {
+/// The cell grid from the global extent of the particles (the box along periodic
+/// axes, so that images fall inside the grid).
+fn global_grid(comm: &Comm, ps: &ParticleSet, skin: Real, per: &[Option<[Real; 2]>; 3]) -> Grid {
     let n = ps.n_owned;
     let mut lo = [Real::INFINITY; 3];
     let mut hi = [Real::NEG_INFINITY; 3];
@@ -316,6 +417,12 @@ fn global_grid(comm: &Comm, ps: &ParticleSet, skin: Real) -> Grid {
     let r_max = comm.max_f64(r_max);
     if !lo[0].is_finite() {
         return Grid::new([0.0; 3], [1.0; 3], 1.0);
+    }
+    for a in 0..3 {
+        if let Some([l, h]) = per[a] {
+            lo[a] = l;
+            hi[a] = h;
+        }
     }
     Grid::new(lo, hi, 2.0 * r_max + skin)
 }

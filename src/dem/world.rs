@@ -32,6 +32,9 @@ pub struct Params {
     pub max_overlap: Real,
     /// Impact speed that sets the Hertz contact time for the time-step check (m/s).
     pub hertz_velocity: Real,
+    /// Periodic axes: `Some([lo, hi])` wraps positions into lo..hi along that axis
+    /// (periodic images are ghosts; see `domain.rs`).
+    pub periodic: [Option<[Real; 2]>; 3],
 }
 
 impl Params {
@@ -44,6 +47,7 @@ impl Params {
             skin: None,
             max_overlap: 0.05,
             hertz_velocity: 1.0,
+            periodic: [None; 3],
         }
     }
 }
@@ -231,6 +235,28 @@ impl Dem {
             });
         }
 
+        let r_max = comm.max_f64(particles.iter().map(|p| p.radius).fold(0.0, Real::max));
+        for (a, per) in params.periodic.iter().enumerate() {
+            let Some([lo, hi]) = *per else { continue };
+            // A grain must not meet a partner and its image: L > 2 interaction cells.
+            let cell = 2.0 * r_max + skin;
+            if !(lo.is_finite() && hi.is_finite() && hi - lo > 2.0 * cell) {
+                return Err(DemError::Unsupported(format!(
+                    "periodic axis {a}: length {:e} m must exceed two interaction ranges, 2 (2 r_max + skin) = {:e} m",
+                    hi - lo,
+                    2.0 * cell
+                )));
+            }
+        }
+        if particles
+            .iter()
+            .any(|p| p.gid >= 1 << super::domain::IMAGE_SHIFT)
+        {
+            return Err(DemError::Unsupported(format!(
+                "global ids must stay below 2^{} (the upper bits tag periodic images)",
+                super::domain::IMAGE_SHIFT
+            )));
+        }
         let mut ps = ParticleSet {
             walls: walls.len(),
             ..ParticleSet::default()

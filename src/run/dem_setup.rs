@@ -10,6 +10,7 @@
 //! shrunk by the bounding radius until the bounding sphere is clear of every grain
 //! placed so far (at most `MAX_TRIES` draws per grain). A stiffness from
 //! `contact_time` is that of the mean grain mass m̄: m_e = m̄/2 for pairs, m̄ on walls.
+//! The periodic axes of `[domain]` are periodic for the grains (its box along them).
 
 use std::collections::HashMap;
 
@@ -98,6 +99,12 @@ pub fn build(case: &Case) -> Result<Built, Bad> {
     params.dt = (spec.dt > 0.0).then_some(spec.dt);
     params.skin = (spec.skin > 0.0).then_some(spec.skin);
     params.max_overlap = spec.max_overlap;
+    let (dlo, dhi) = domain_box(case);
+    for a in 0..3 {
+        if case.domain.periodic[a] {
+            params.periodic[a] = Some([dlo[a], dhi[a]]);
+        }
+    }
     setup.params = params;
     Ok(Built {
         setup,

@@ -25,13 +25,14 @@ echo "checksum contacts rebuilds: 1x1 [$a]  1x2 [$b]  2x1 [$c]"
 [ "$a" = "$c" ] || { echo "FAIL: 1 and 2 ranks differ"; exit 1; }
 # `octograin run` of DEM case files: the same checksum on 1 and 2 ranks — spheres
 # (random polydisperse insertion, walls) and cubes (non-spherical grains as ghosts
-# with their shape id and orientation, wall-vertex histories migrating).
+# with their shape id and orientation, wall-vertex histories migrating) and a box
+# periodic in x and y (images as ghosts, also on one rank; grains wrap on migration).
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 rsum() { python3 -c 'import sys, json
 d = json.load(sys.stdin)
 print(d["checksum"], d["contacts"], d["rebuilds"], d["steps"])'; }
-for c in dem_small dem_cubes_small; do
+for c in dem_small dem_cubes_small dem_periodic_small; do
   a=$(RAYON_NUM_THREADS=1 "$BIN" run "cases/$c.toml" --out "$OUT/$c.1" --json --no-progress | rsum)
   b=$($MPIRUN -x RAYON_NUM_THREADS=1 "$BIN" run "cases/$c.toml" --out "$OUT/$c.2" --json --no-progress | rsum)
   echo "$c checksum contacts rebuilds steps: 1 rank [$a]  2 ranks [$b]"
