@@ -37,8 +37,12 @@ pub fn run_case(comm: &Comm, case: &Case, req: RunRequest) -> anyhow::Result<Rep
     Report::of(&octograin::run::run_case(comm, case, &opts)?)
 }
 
-/// The starting mesh of `case` (cells per level, memory), without solving.
+/// The starting mesh of `case` (cells per level, memory), without solving; for a DEM
+/// case the grains and the time step.
 pub fn mesh_summary(case: &Case) -> anyhow::Result<Report> {
+    if case.dem.is_some() {
+        return Report::of(&octograin::run::dem::check_summary(case)?);
+    }
     Report::of(&octograin::run::mesh_summary(case)?)
 }
 

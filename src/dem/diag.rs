@@ -124,19 +124,27 @@ impl Dem {
     /// The largest overlap now, as a fraction of the smaller (bounding) radius, over
     /// listed pairs and walls (a maximum: the same on any rank count).
     pub fn max_overlap(&self, comm: &Comm) -> Real {
+        let (p, w) = self.max_overlaps(comm);
+        p.max(w)
+    }
+
+    /// The largest overlap between grains and between a grain and a wall, each as a
+    /// fraction of the smaller (bounding) radius.
+    pub fn max_overlaps(&self, comm: &Comm) -> (Real, Real) {
         let ps = &self.particles;
-        let mut worst: Real = 0.0;
+        let mut pairs: Real = 0.0;
         for p in &self.list.pairs {
             let (a, b) = (p[0] as usize, p[1] as usize);
             let d = super::nonsphere::overlap_depth(self, a, b);
-            worst = worst.max(d / ps.radius[a].min(ps.radius[b]));
+            pairs = pairs.max(d / ps.radius[a].min(ps.radius[b]));
         }
+        let mut walls: Real = 0.0;
         for i in 0..ps.n_owned {
             for w in &self.walls {
-                worst = worst.max(super::nonsphere::wall_depth(self, i, w) / ps.radius[i]);
+                walls = walls.max(super::nonsphere::wall_depth(self, i, w) / ps.radius[i]);
             }
         }
-        comm.max_f64(worst)
+        (comm.max_f64(pairs), comm.max_f64(walls))
     }
 
     /// Wrapping sum over particles of a mix of the global id with the exact bits of

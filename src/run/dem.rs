@@ -114,6 +114,59 @@ pub fn build(comm: &Comm, case: &Case) -> Result<Dem, Error> {
     Dem::new(comm, built.setup).map_err(engine)
 }
 
+/// What `octograin check` prints for a DEM case: the grains and the time step.
+#[derive(Clone, Debug, Serialize)]
+pub struct DemCheck {
+    pub particles: u64,
+    pub shapes: Vec<String>,
+    pub walls: usize,
+    pub dt: Real,
+    /// t_c / 10 of the stiffest contact: the largest step allowed.
+    pub dt_max: Real,
+    pub skin: Real,
+    /// Steps to `dem.end_time` (at most `run.steps`).
+    pub steps: u64,
+    pub periodic: [bool; 3],
+}
+
+impl std::fmt::Display for DemCheck {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "DEM: {} grains ({}), {} walls, periodic {:?}",
+            self.particles,
+            self.shapes.join(", "),
+            self.walls,
+            self.periodic
+        )?;
+        writeln!(
+            f,
+            "time step {:.4e} s (allowed up to {:.4e} s), {} steps; Verlet skin {:.3e} m",
+            self.dt, self.dt_max, self.steps, self.skin
+        )
+    }
+}
+
+/// Build the grains of `case` on one rank and report them (as `check` does).
+pub fn check_summary(case: &Case) -> Result<DemCheck, Error> {
+    let spec = case
+        .dem
+        .as_ref()
+        .ok_or_else(|| Error::UnknownCase("the case has no [dem] table".into()))?;
+    let dem = build(&Comm::Serial, case)?;
+    let n_end = (spec.end_time / dem.dt).ceil().max(1.0);
+    Ok(DemCheck {
+        particles: dem.particles.n_owned as u64,
+        shapes: dem.shapes.iter().map(|s| s.name().to_string()).collect(),
+        walls: dem.walls.len(),
+        dt: spec.end_time / n_end,
+        dt_max: dem.dt_max,
+        skin: dem.skin,
+        steps: (n_end as u64).min(case.run.steps as u64),
+        periodic: case.domain.periodic,
+    })
+}
+
 /// Run the DEM case `case` (it has `[dem]`); see the module doc.
 pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary, Error> {
     let t_start = std::time::Instant::now();

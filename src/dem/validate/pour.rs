@@ -39,6 +39,8 @@ struct Pour {
     height: Real,
     dt: Real,
     time: Real,
+    /// Largest grain-grain and grain-wall overlap at the end / bounding radius.
+    overlaps: (Real, Real),
 }
 
 /// Pour `n` grains of `shape` (`None`: spheres of diameter D) into a box `side`² wide.
@@ -114,6 +116,7 @@ fn pour(
             .map_err(|e| DemError::Unsupported(e.to_string()))?;
     }
     let (contacts, wall_contacts) = dem.contact_counts(comm);
+    let overlaps = dem.max_overlaps(comm);
     let ps = &dem.particles;
     let top = comm.max_f64(ps.x[..ps.n_owned].iter().map(|x| x[2]).fold(0.0, Real::max));
     let (lo, hi) = (
@@ -139,6 +142,7 @@ fn pour(
         height: top,
         dt: dem.dt,
         time: dem.stats.time,
+        overlaps,
     })
 }
 
@@ -225,6 +229,14 @@ pub fn run_cubes(comm: &Comm, quick: bool, out: Option<&Path>) -> Result<Report,
             p.phi,
         ),
         ("time step (s)".into(), p.dt),
+        (
+            "largest overlap at the end, grain-grain / bounding radius".into(),
+            p.overlaps.0,
+        ),
+        (
+            "largest overlap at the end, grain-wall / bounding radius".into(),
+            p.overlaps.1,
+        ),
         ("simulated time (s)".into(), p.time),
         ("steps".into(), p.steps as f64),
         (
