@@ -52,8 +52,9 @@ pub struct DomainSpec {
     pub periodic: [bool; 3],
 }
 
-/// `[mesh]`: the base level and how deep refinement may go.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+/// `[mesh]`: the base level and how deep refinement may go (the default, level 0,
+/// is for DEM cases, which need no mesh).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 #[serde(from = "MeshFile")]
 pub struct MeshSpec {
     /// Level of the uniform starting mesh below each root.
@@ -62,16 +63,6 @@ pub struct MeshSpec {
     pub max_level: u8,
     /// Geometric refinement regions.
     pub refine: Vec<RefineSpec>,
-}
-
-impl Default for MeshSpec {
-    fn default() -> MeshSpec {
-        MeshSpec {
-            level: 0,
-            max_level: 0,
-            refine: Vec::new(),
-        }
-    }
 }
 
 /// `[mesh]` as written: `max_level` may be left out.

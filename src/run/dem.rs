@@ -200,7 +200,7 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
         let every_mon = spec.monitor_every.max(1) as u64;
         while dem.stats.steps < steps {
             let s = dem.stats.steps;
-            let next = |e: u64| if e > 0 { (s / e + 1) * e } else { u64::MAX };
+            let next = |e: u64| s.checked_div(e).map_or(u64::MAX, |q| (q + 1) * e);
             let to = next(every_mon).min(next(every_out)).min(steps);
             stages.time("step", || dem.run(comm, to - s));
             let at = dem.stats.steps;
