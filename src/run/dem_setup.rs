@@ -534,3 +534,68 @@ fn sphere_radii(ins: &InsertSpec, n: usize, rng: &mut impl Rng) -> Result<Vec<Re
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn case(insert: &str) -> Case {
+        let text = format!(
+            "version = 1\n[domain]\nroots = [1, 1, 1]\nroot_size = 0.02\n[dem]\nend_time = 0.01\n[dem.contact]\nkn = 100.0\n[[dem.walls]]\ntype = \"domain\"\n[[dem.insert]]\n{insert}\n"
+        );
+        crate::case::parse(&text, "t.toml").unwrap()
+    }
+
+    /// Reference (exact): a normal truncated symmetrically about its mean keeps that
+    /// mean; every radius lies within the bounds. Tolerance 4 σ/√n.
+    #[test]
+    fn normal_radii_are_truncated_symmetrically() {
+        let c = case(
+            "shape = \"sphere\"\ncount = 2000\nradius = 3e-4\nradius_distribution = \"normal\"\nradius_sigma = 5e-5\nradius_min = 2.5e-4\nradius_max = 3.5e-4\nlo = [0.0, 0.0, 0.0]\nhi = [0.02, 0.02, 0.02]\nmethod = \"random\"",
+        );
+        let b = build(&c).unwrap();
+        let r: Vec<Real> = b.setup.particles.iter().map(|p| p.radius).collect();
+        assert_eq!(r.len(), 2000);
+        assert!(r.iter().all(|&x| (2.5e-4..=3.5e-4).contains(&x)));
+        let mean = r.iter().sum::<Real>() / r.len() as Real;
+        assert!(
+            (mean - 3e-4).abs() < 4.0 * 5e-5 / (2000.0 as Real).sqrt(),
+            "mean {mean:e}"
+        );
+    }
+
+    /// Random insertion: every grain inside the region, no two bounding spheres
+    /// overlapping (exact: the rejection test).
+    #[test]
+    fn random_insertion_is_clear_and_inside() {
+        let c = case(
+            "shape = \"sphere\"\ncount = 500\nradius_distribution = \"uniform\"\nradius_min = 3e-4\nradius_max = 6e-4\nlo = [0.0, 0.0, 0.0]\nhi = [0.02, 0.02, 0.01]\nmethod = \"random\"",
+        );
+        let b = build(&c).unwrap();
+        let ps = &b.setup.particles;
+        for (i, p) in ps.iter().enumerate() {
+            for a in 0..3 {
+                let hi = if a == 2 { 0.01 } else { 0.02 };
+                assert!(p.x[a] - p.radius >= 0.0 && p.x[a] + p.radius <= hi);
+            }
+            for q in &ps[..i] {
+                let d: Real = (0..3)
+                    .map(|a| (p.x[a] - q.x[a]).powi(2))
+                    .sum::<Real>()
+                    .sqrt();
+                assert!(d >= p.radius + q.radius, "{} and {} overlap", p.gid, q.gid);
+            }
+        }
+    }
+
+    /// Too many grains for the lattice: refused naming the count and what fits.
+    #[test]
+    fn a_lattice_too_small_is_refused() {
+        let text = "version = 1\n[domain]\nroots = [1, 1, 1]\nroot_size = 0.02\n[dem]\nend_time = 0.01\n[dem.contact]\nkn = 100.0\n[[dem.insert]]\nshape = \"cube\"\nedge = 0.005\ncount = 100\nlo = [0.0, 0.0, 0.0]\nhi = [0.02, 0.02, 0.02]\n";
+        let e = crate::case::parse(text, "t.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("key 'dem.insert[0].count' = 100") && e.contains("at most"),
+            "{e}"
+        );
+    }
+}
