@@ -25,10 +25,6 @@ pub(crate) fn dem(c: &Checker, d: &DemSpec, case: &Case) -> Result<(), CaseError
         ),
         ("run.dt", "not in a DEM case: see dem.dt"),
         ("run.adapt_every", "not in a DEM case (no mesh is adapted)"),
-        (
-            "output.checkpoint_every",
-            "not in a DEM case: DEM runs write no checkpoints yet",
-        ),
     ] {
         if c.index.contains(key) {
             return Err(c.error(c.index.line_of(key), key, "(set)", instead.to_string()));

@@ -5,7 +5,9 @@
 //! steps lands on it), with the named stages `step`, `monitor` (every
 //! `dem.monitor_every` steps: kinetic energy, contacts, largest overlap; CSV and PNG
 //! at the end) and `output` (VTKHDF PolyData every `output.every` steps, with a
-//! `.series` index for ParaView). At most `run.steps` steps when that key is written.
+//! `.series` index for ParaView) and `checkpoint` (every `output.checkpoint_every`
+//! steps, `dem_checkpoint.rs`; `--restart FILE` continues from one). At most
+//! `run.steps` steps when that key is written.
 
 use super::stages::Stages;
 use super::RunOptions;
@@ -44,6 +46,7 @@ pub struct DemSummary {
     pub series: Option<String>,
     pub monitor_csv: String,
     pub plot_png: String,
+    pub last_checkpoint: Option<String>,
     pub stages: Stages,
     pub wall_s: Real,
 }
@@ -72,8 +75,38 @@ impl std::fmt::Display for DemSummary {
             Some(s) => writeln!(f, "output: {s} (open it in ParaView; Glyph by radius)")?,
             None => writeln!(f, "output: no snapshots requested")?,
         }
-        writeln!(f, "monitor: {} and {}", self.monitor_csv, self.plot_png)
+        writeln!(f, "monitor: {} and {}", self.monitor_csv, self.plot_png)?;
+        if let Some(c) = &self.last_checkpoint {
+            writeln!(f, "last checkpoint: {c} (--restart it)")?;
+        }
+        Ok(())
     }
+}
+
+/// The rows of an earlier run's monitor up to `step` (none if it cannot be read).
+fn resume_rows(csv: &Path, step: u64) -> Vec<Row> {
+    let Ok(text) = std::fs::read_to_string(csv) else {
+        return Vec::new();
+    };
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            if v.len() != 7 {
+                return None;
+            }
+            Some(Row {
+                step: v[0].parse().ok()?,
+                time: v[1].parse().ok()?,
+                kinetic: v[2].parse().ok()?,
+                rotational: v[3].parse().ok()?,
+                contacts: v[4].parse().ok()?,
+                wall_contacts: v[5].parse().ok()?,
+                max_overlap: v[6].parse().ok()?,
+            })
+        })
+        .filter(|r| r.step <= step)
+        .collect()
 }
 
 /// One monitor row.
@@ -174,34 +207,53 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
         .dem
         .as_ref()
         .ok_or_else(|| Error::UnknownCase("the case has no [dem] table".into()))?;
-    if let Some(r) = &opts.restart {
-        return Err(Error::Restart {
-            file: r.clone(),
-            why: "a DEM case does not restart from checkpoints yet".into(),
-        });
-    }
     super::set_threads(case.parallel.threads);
     let out_dir = super::output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mut stages = Stages::default();
-    let mut dem = stages.time("setup", || build(comm, case))?;
+    let mut dem = crate::dem::pool::on_this_thread(|| {
+        stages.time("setup", || match &opts.restart {
+            Some(file) => super::dem_checkpoint::restore(comm, case, file),
+            None => build(comm, case),
+        })
+    })?;
     crate::dem::pool::on_this_thread(|| {
         // An integer number of equal steps to end_time.
         let n_end = (spec.end_time / dem.dt).ceil().max(1.0);
         dem.dt = spec.end_time / n_end;
         let steps = (n_end as u64).min(case.run.steps as u64);
-        let mut series = (case.output.every > 0).then(|| Series::create(&out_dir, &name));
-        let mut rows = vec![stages.time("monitor", || row(comm, &dem))];
-        if let Some(s) = series.as_mut() {
+        let start = dem.stats.steps;
+        if start >= steps {
+            return Err(Error::Restart {
+                file: opts.restart.clone().unwrap_or_default(),
+                why: format!("it is at step {start}, not before the run's last step {steps}"),
+            });
+        }
+        let mut series = match (case.output.every > 0, &opts.restart) {
+            (false, _) => None,
+            (true, None) => Some(Series::create(&out_dir, &name)),
+            (true, Some(_)) => Some(Series::resume(comm, &out_dir, &name, start)?),
+        };
+        let mut rows = if opts.restart.is_some() {
+            resume_rows(&out_dir.join(format!("{name}_monitor.csv")), start)
+        } else {
+            vec![stages.time("monitor", || row(comm, &dem))]
+        };
+        if let (Some(s), None) = (series.as_mut(), &opts.restart) {
             stages.time("output", || snapshot(comm, &dem, s))?;
         }
-        let bar = super::progress_bar(comm, opts.progress, steps, 0);
+        let bar = super::progress_bar(comm, opts.progress, steps, start);
         let every_out = case.output.every as u64;
         let every_mon = spec.monitor_every.max(1) as u64;
+        let every_ck = case.output.checkpoint_every as u64;
+        let mut last_checkpoint = None;
         while dem.stats.steps < steps {
             let s = dem.stats.steps;
             let next = |e: u64| s.checked_div(e).map_or(u64::MAX, |q| (q + 1) * e);
-            let to = next(every_mon).min(next(every_out)).min(steps);
+            let to = next(every_mon)
+                .min(next(every_out))
+                .min(next(every_ck))
+                .min(steps);
             stages.time("step", || dem.run(comm, to - s));
             let at = dem.stats.steps;
             if at % every_mon == 0 || at == steps {
@@ -211,6 +263,13 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
                 if at % every_out == 0 || at == steps {
                     stages.time("output", || snapshot(comm, &dem, sr))?;
                 }
+            }
+            if every_ck > 0 && at % every_ck == 0 {
+                let path = out_dir.join(format!("{name}_{at:06}.dem.ckpt"));
+                stages.time("checkpoint", || {
+                    super::dem_checkpoint::save(comm, &dem, &path)
+                })?;
+                last_checkpoint = Some(path.display().to_string());
             }
             if let Some(b) = &bar {
                 b.set_position(at);
@@ -257,6 +316,7 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
             series: series.map(|s| s.index_path().display().to_string()),
             monitor_csv: csv.display().to_string(),
             plot_png: png.display().to_string(),
+            last_checkpoint,
             stages: stages.clone(),
             wall_s: t_start.elapsed().as_secs_f64(),
         })

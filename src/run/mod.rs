@@ -6,6 +6,7 @@
 //! compute the same bits (the solver's sums are order independent).
 
 pub mod dem;
+pub mod dem_checkpoint;
 pub mod dem_setup;
 pub mod flow;
 pub mod manufactured;

@@ -39,4 +39,11 @@ for c in dem_small dem_cubes_small dem_periodic_small; do
   [ -n "$a" ] || { echo "FAIL: $c: no checksum printed"; exit 1; }
   [ "$a" = "$b" ] || { echo "FAIL: $c: 1 and 2 ranks differ"; exit 1; }
 done
+# A 1-rank checkpoint restarted on 2 ranks continues bit for bit (cubes).
+sed 's/^every = 2000/every = 2000\ncheckpoint_every = 2000/' cases/dem_cubes_small.toml > "$OUT/ck.toml"
+a=$(RAYON_NUM_THREADS=1 "$BIN" run "$OUT/ck.toml" --out "$OUT/ck" --json --no-progress | rsum)
+b=$($MPIRUN -x RAYON_NUM_THREADS=1 "$BIN" run "$OUT/ck.toml" --out "$OUT/ck" --json --no-progress \
+  --restart "$OUT/ck/ck_002000.dem.ckpt" | rsum)
+echo "restart: 1 rank [$a]  restarted at step 2000 on 2 ranks [$b]"
+[ "${a%% *}" = "${b%% *}" ] || { echo "FAIL: the restart on 2 ranks differs"; exit 1; }
 echo "dem_ranks: ok"
