@@ -208,6 +208,7 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
         .as_ref()
         .ok_or_else(|| Error::UnknownCase("the case has no [dem] table".into()))?;
     super::set_threads(case.parallel.threads);
+    this_thread_pool(case.parallel.threads);
     let out_dir = super::output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mut stages = Stages::default();
@@ -321,6 +322,21 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
             wall_s: t_start.elapsed().as_secs_f64(),
         })
     })
+}
+
+/// With `parallel.threads` = n > 0, make this thread worker 0 of a pool of n threads
+/// before `dem::pool::on_this_thread` would build one of the default size.
+fn this_thread_pool(threads: u32) {
+    if threads > 0 && rayon::current_thread_index().is_none() {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads as usize)
+            .use_current_thread()
+            .build()
+        {
+            // As `on_this_thread`: the registration outlives the pool handle.
+            std::mem::forget(pool);
+        }
+    }
 }
 
 fn snapshot(comm: &Comm, dem: &Dem, series: &mut Series) -> Result<(), Error> {
