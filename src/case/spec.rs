@@ -17,6 +17,8 @@ pub struct Case {
     /// Case-file format version; only `1` is read.
     pub version: u32,
     pub domain: DomainSpec,
+    /// Required, except in a DEM case (checked in `validate.rs`).
+    #[serde(default)]
     pub mesh: MeshSpec,
     #[serde(default)]
     pub poisson: PoissonSpec,
@@ -29,6 +31,9 @@ pub struct Case {
     /// `[flow]`: present in a Navier–Stokes case (then there is no `[poisson]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flow: Option<super::flow::FlowSpec>,
+    /// `[dem]`: present in a discrete-element case (no `[flow]`, no `[poisson]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dem: Option<super::dem::DemSpec>,
 }
 
 /// `[domain]`: a brick of root cubes.
@@ -47,8 +52,9 @@ pub struct DomainSpec {
     pub periodic: [bool; 3],
 }
 
-/// `[mesh]`: the base level and how deep refinement may go.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+/// `[mesh]`: the base level and how deep refinement may go (the default, level 0,
+/// is for DEM cases, which need no mesh).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 #[serde(from = "MeshFile")]
 pub struct MeshSpec {
     /// Level of the uniform starting mesh below each root.

@@ -28,14 +28,21 @@ pub fn run_case(comm: &Comm, case: &Case, req: RunRequest) -> anyhow::Result<Rep
         progress: req.progress,
         case_path: req.case_path,
     };
+    if case.dem.is_some() {
+        return Report::of(&octograin::run::dem::run_dem(comm, case, &opts)?);
+    }
     if case.flow.is_some() {
         return Report::of(&octograin::run::flow::run_flow(comm, case, &opts)?);
     }
     Report::of(&octograin::run::run_case(comm, case, &opts)?)
 }
 
-/// The starting mesh of `case` (cells per level, memory), without solving.
+/// The starting mesh of `case` (cells per level, memory), without solving; for a DEM
+/// case the grains and the time step.
 pub fn mesh_summary(case: &Case) -> anyhow::Result<Report> {
+    if case.dem.is_some() {
+        return Report::of(&octograin::run::dem::check_summary(case)?);
+    }
     Report::of(&octograin::run::mesh_summary(case)?)
 }
 

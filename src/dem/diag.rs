@@ -101,8 +101,11 @@ impl Dem {
         let mut pairs = 0u64;
         for (k, p) in self.list.pairs.iter().enumerate() {
             if self.list.touching(k) {
-                // Count a shared pair on the rank owning its lower-id body.
-                if (p[0] as usize) < n {
+                // Count a shared pair on the rank owning its lower-id body; a pair
+                // with a periodic image, where the grain's own id is the lower.
+                let (ga, gb) = (ps.gid[p[0] as usize], ps.gid[p[1] as usize]);
+                let image = gb != super::domain::base_gid(gb);
+                if (p[0] as usize) < n && (!image || ga < super::domain::base_gid(gb)) {
                     pairs += 1;
                 }
             }
@@ -116,6 +119,32 @@ impl Dem {
             }
         }
         (comm.sum_u64(pairs), comm.sum_u64(walls))
+    }
+
+    /// The largest overlap now, as a fraction of the smaller (bounding) radius, over
+    /// listed pairs and walls (a maximum: the same on any rank count).
+    pub fn max_overlap(&self, comm: &Comm) -> Real {
+        let (p, w) = self.max_overlaps(comm);
+        p.max(w)
+    }
+
+    /// The largest overlap between grains and between a grain and a wall, each as a
+    /// fraction of the smaller (bounding) radius.
+    pub fn max_overlaps(&self, comm: &Comm) -> (Real, Real) {
+        let ps = &self.particles;
+        let mut pairs: Real = 0.0;
+        for p in &self.list.pairs {
+            let (a, b) = (p[0] as usize, p[1] as usize);
+            let d = super::nonsphere::overlap_depth(self, a, b);
+            pairs = pairs.max(d / ps.radius[a].min(ps.radius[b]));
+        }
+        let mut walls: Real = 0.0;
+        for i in 0..ps.n_owned {
+            for w in &self.walls {
+                walls = walls.max(super::nonsphere::wall_depth(self, i, w) / ps.radius[i]);
+            }
+        }
+        (comm.max_f64(pairs), comm.max_f64(walls))
     }
 
     /// Wrapping sum over particles of a mix of the global id with the exact bits of
