@@ -110,12 +110,17 @@ pub struct SphereOut {
 /// gathers — the sphere pairs where it is b, and its body pairs — in ascending order
 /// of the partner's global id. Every sum thus has a fixed order whatever the rank or
 /// thread count.
+///
+/// `touched[k]` says sphere pair k touched at the last force stage: a pair that does
+/// not touch now and did not then has a clear history and a zero result already, and
+/// is left alone (most listed pairs).
 #[derive(Default)]
 pub struct PairList {
     pub pairs: Vec<[u32; 2]>,
     pub shear: Vec<Vec3>,
     pub n_sphere: usize,
     pub run_start: Vec<u32>,
+    pub touched: Vec<u8>,
     pub out: Vec<SphereOut>,
     pub body_out: Vec<PairOut>,
     /// Entries `k << 1 | side` (side 0: the particle is a, 1: b) per owned particle.
@@ -131,9 +136,10 @@ pub struct History {
 }
 
 impl PairList {
-    /// Bytes held per listed pair (pair, history, result, two incidence entries).
+    /// Bytes held by the list (pairs, histories, touch flags, results, incidence).
     pub fn bytes(&self) -> usize {
         self.pairs.len() * (8 + 24)
+            + self.touched.len()
             + self.out.len() * std::mem::size_of::<SphereOut>()
             + self.body_out.len() * std::mem::size_of::<PairOut>()
             + self.inc.len() * 4
@@ -302,6 +308,10 @@ impl PairList {
             .into_par_iter()
             .for_each(|seg| seg.sort_unstable_by_key(|&e| partner(e)));
 
+        let touched: Vec<u8> = shear[..n_sphere]
+            .iter()
+            .map(|s| (*s != [0.0; 3]) as u8)
+            .collect();
         let out = vec![SphereOut::default(); n_sphere];
         let body_out = vec![PairOut::default(); pairs.len() - n_sphere];
         PairList {
@@ -309,6 +319,7 @@ impl PairList {
             shear,
             n_sphere,
             run_start,
+            touched,
             out,
             body_out,
             inc_start,

@@ -11,7 +11,7 @@
 use rayon::prelude::*;
 
 use super::broad::SphereOut;
-use super::kernel::{rolling_torque, sphere_sphere, sphere_wall};
+use super::kernel::{rolling_torque, sphere_wall, spring_dashpot, Approach};
 use super::nonsphere;
 use super::particles::SPHERE;
 use super::world::Dem;
@@ -22,6 +22,10 @@ use std::time::Instant;
 const GATHER_CHUNK: usize = 1024;
 /// Particles (runs of sphere pairs) per rayon task of the pair stage.
 const PARTICLE_CHUNK: usize = 512;
+/// Pairs ahead whose partner the pair stage prefetches.
+const PREFETCH: usize = 8;
+/// Particles ahead whose results the gather prefetches.
+const PREFETCH_AHEAD: usize = 4;
 
 impl Dem {
     pub(crate) fn compute_forces(&mut self) {
@@ -40,16 +44,20 @@ impl Dem {
         let ps = &self.particles;
         let n = ps.len();
         self.hot.resize(n, Hot::default());
+        self.hot_x.resize(n, HotX::default());
         self.hot[from..]
             .par_chunks_mut(GATHER_CHUNK)
+            .zip(self.hot_x[from..].par_chunks_mut(GATHER_CHUNK))
             .enumerate()
-            .for_each(|(c, hot)| {
+            .for_each(|(c, (hot, hx))| {
                 let o = from + c * GATHER_CHUNK;
-                for (k, h) in hot.iter_mut().enumerate() {
+                for (k, (h, hx)) in hot.iter_mut().zip(hx.iter_mut()).enumerate() {
                     let i = o + k;
-                    *h = Hot {
+                    *hx = HotX {
                         x: ps.x[i],
                         r: ps.radius[i],
+                    };
+                    *h = Hot {
                         v: ps.vp[i],
                         m: ps.mass[i],
                         w: ps.wp[i],
@@ -66,17 +74,18 @@ impl Dem {
         let n_all = self.particles.len();
         let n_own = self.particles.n_owned;
         let list = &mut self.list;
-        let hot = &self.hot;
+        let (hot, hot_x) = (&self.hot, &self.hot_x);
         let law = &self.pair_law;
         let mu_r = law.law.rolling;
         let dt = self.dt;
         let rs = &list.run_start;
         // Split pairs, histories and results at the chunk boundaries.
         let mut tasks = Vec::with_capacity(n_all.div_ceil(PARTICLE_CHUNK));
-        let (mut pr, mut sr, mut or) = (
+        let (mut pr, mut sr, mut or, mut wr) = (
             &list.pairs[..list.n_sphere],
             &mut list.shear[..list.n_sphere],
             &mut list.out[..],
+            &mut list.touched[..],
         );
         let (mut fr, mut tr) = (&mut self.particles.f[..], &mut self.particles.t[..]);
         let mut a0 = 0;
@@ -86,68 +95,88 @@ impl Dem {
             let (p, p2) = pr.split_at(len);
             let (s, s2) = std::mem::take(&mut sr).split_at_mut(len);
             let (o, o2) = std::mem::take(&mut or).split_at_mut(len);
+            let (w, w2) = std::mem::take(&mut wr).split_at_mut(len);
             let m = a1 - a0;
             let (f, f2) = std::mem::take(&mut fr).split_at_mut(m);
             let (t, t2) = std::mem::take(&mut tr).split_at_mut(m);
-            tasks.push((a0, p, s, o, f, t));
-            (pr, sr, or, fr, tr) = (p2, s2, o2, f2, t2);
+            tasks.push((a0, p, s, o, w, f, t));
+            (pr, sr, or, wr, fr, tr) = (p2, s2, o2, w2, f2, t2);
             a0 = a1;
         }
         tasks
             .into_par_iter()
-            .for_each(|(a0, pairs, shear, out, f, t)| {
+            .for_each(|(a0, pairs, shear, out, touched, f, t)| {
                 let base = rs[a0] as usize;
                 for (da, (fa, ta)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
                     let a = a0 + da;
                     let (lo, hi) = (rs[a] as usize - base, rs[a + 1] as usize - base);
-                    let ha = &hot[a];
+                    let (xa, ha) = (&hot_x[a], &hot[a]);
                     let mut fs = [0.0; 3];
                     let mut tor = [0.0; 3];
                     for k in lo..hi {
-                        let hb = &hot[pairs[k][1] as usize];
-                        out[k] = match sphere_sphere(
-                            law,
-                            dt,
-                            (ha.x, hb.x),
-                            (ha.v, hb.v),
-                            (ha.w, hb.w),
-                            (ha.r, hb.r),
-                            (ha.m, hb.m),
-                            &mut shear[k],
-                        ) {
-                            Some(c) if mu_r == 0.0 => {
-                                add(&mut fs, c.f);
-                                add(&mut tor, c.tor);
-                                SphereOut { f: c.f, tor: c.tor }
+                        if let Some(p) = pairs.get(k + PREFETCH) {
+                            prefetch(&hot_x[p[1] as usize]);
+                        }
+                        let b = pairs[k][1] as usize;
+                        let xb = &hot_x[b];
+                        let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+                        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        let radsum = xa.r + xb.r;
+                        if rsq >= radsum * radsum {
+                            if touched[k] != 0 {
+                                // Just parted: forget the history and the result.
+                                touched[k] = 0;
+                                shear[k] = [0.0; 3];
+                                out[k] = SphereOut::default();
                             }
-                            Some(c) => {
-                                // The rolling torque M (on a; −M on b) folded into each
-                                // side's torque kernel: −r_a (tor − M/r_a) = −r_a tor + M,
-                                // and only b reads `out`.
-                                let wrel =
-                                    [ha.w[0] - hb.w[0], ha.w[1] - hb.w[1], ha.w[2] - hb.w[2]];
-                                let reff = ha.r * hb.r / (ha.r + hb.r);
-                                let m = rolling_torque(mu_r, reff, c.fn_mag, wrel);
-                                let (ia, ib) = (1.0 / ha.r, 1.0 / hb.r);
-                                add(&mut fs, c.f);
-                                add(
-                                    &mut tor,
-                                    [
-                                        c.tor[0] - m[0] * ia,
-                                        c.tor[1] - m[1] * ia,
-                                        c.tor[2] - m[2] * ia,
-                                    ],
-                                );
-                                SphereOut {
-                                    f: c.f,
-                                    tor: [
-                                        c.tor[0] + m[0] * ib,
-                                        c.tor[1] + m[1] * ib,
-                                        c.tor[2] + m[2] * ib,
-                                    ],
-                                }
+                            continue;
+                        }
+                        touched[k] = 1;
+                        let hb = &hot[b];
+                        // As `kernel::sphere_sphere`.
+                        let c = Approach {
+                            d,
+                            rsq,
+                            radsum,
+                            vr: [ha.v[0] - hb.v[0], ha.v[1] - hb.v[1], ha.v[2] - hb.v[2]],
+                            wr: [
+                                xa.r * ha.w[0] + xb.r * hb.w[0],
+                                xa.r * ha.w[1] + xb.r * hb.w[1],
+                                xa.r * ha.w[2] + xb.r * hb.w[2],
+                            ],
+                            meff: ha.m * hb.m / (ha.m + hb.m),
+                            reff: xa.r * xb.r / radsum,
+                        };
+                        let c = spring_dashpot(law, &c, dt, &mut shear[k]);
+                        out[k] = if mu_r == 0.0 {
+                            add(&mut fs, c.f);
+                            add(&mut tor, c.tor);
+                            SphereOut { f: c.f, tor: c.tor }
+                        } else {
+                            // The rolling torque M (on a; −M on b) folded into each
+                            // side's torque kernel: −r_a (tor − M/r_a) = −r_a tor + M,
+                            // and only b reads `out`.
+                            let wrel = [ha.w[0] - hb.w[0], ha.w[1] - hb.w[1], ha.w[2] - hb.w[2]];
+                            let reff = xa.r * xb.r / (xa.r + xb.r);
+                            let m = rolling_torque(mu_r, reff, c.fn_mag, wrel);
+                            let (ia, ib) = (1.0 / xa.r, 1.0 / xb.r);
+                            add(&mut fs, c.f);
+                            add(
+                                &mut tor,
+                                [
+                                    c.tor[0] - m[0] * ia,
+                                    c.tor[1] - m[1] * ia,
+                                    c.tor[2] - m[2] * ia,
+                                ],
+                            );
+                            SphereOut {
+                                f: c.f,
+                                tor: [
+                                    c.tor[0] + m[0] * ib,
+                                    c.tor[1] + m[1] * ib,
+                                    c.tor[2] + m[2] * ib,
+                                ],
                             }
-                            None => SphereOut::default(),
                         };
                     }
                     if a < n_own {
@@ -208,6 +237,16 @@ impl Dem {
                 let o = c * GATHER_CHUNK;
                 for k in 0..fc.len() {
                     let i = o + k;
+                    // The results a few particles ahead, on their way to the cache.
+                    if i + PREFETCH_AHEAD < n {
+                        let j = i + PREFETCH_AHEAD;
+                        let (lo, hi) = (list.inc_start[j] as usize, list.inc_start[j + 1] as usize);
+                        for &e in &list.inc[lo..hi] {
+                            if (e >> 1) < ns {
+                                prefetch(&list.out[(e >> 1) as usize]);
+                            }
+                        }
+                    }
                     // The sphere pairs where i is a, summed by the pair stage.
                     let mut fs = fc[k];
                     let mut tor = tc[k];
@@ -231,8 +270,8 @@ impl Dem {
                             }
                         }
                     }
-                    let h = &hot[i];
-                    let r = h.r;
+                    let (h, hx) = (&hot[i], &this.hot_x[i]);
+                    let r = hx.r;
                     if nw > 0 {
                         let wshear = &mut wc[k * nw..(k + 1) * nw];
                         if ps.shape[i] == SPHERE {
@@ -244,7 +283,7 @@ impl Dem {
                                     break;
                                 }
                                 let (w, s) = (&this.walls[kw], &mut wshear[kw]);
-                                if w.cylinder.is_some() && !w.in_span(h.x, 0.0) {
+                                if w.cylinder.is_some() && !w.in_span(hx.x, 0.0) {
                                     // Past the end of a cylinder's side: no contact.
                                     if *s != [0.0; 3] {
                                         *s = [0.0; 3];
@@ -254,9 +293,9 @@ impl Dem {
                                 if let Some(c) = sphere_wall(
                                     &this.wall_law,
                                     this.dt,
-                                    (h.x, h.v, h.w),
+                                    (hx.x, h.v, h.w),
                                     (r, h.m),
-                                    w.local(h.x),
+                                    w.local(hx.x),
                                     s,
                                 ) {
                                     add(&mut fs, c.f);
@@ -286,14 +325,35 @@ impl Dem {
     }
 }
 
-/// A particle's state as the sphere kernel reads it.
+/// A particle's predicted velocities and mass, as the sphere kernel reads them.
 #[derive(Clone, Copy, Default)]
 pub struct Hot {
-    pub x: Vec3,
-    pub r: Real,
     pub v: Vec3,
     pub m: Real,
     pub w: Vec3,
+}
+
+/// A particle's position and radius (the distance test), one per half cache line.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(32))]
+pub struct HotX {
+    pub x: Vec3,
+    pub r: Real,
+}
+
+/// Ask for the cache line of `v` ahead of its use (no effect on results).
+#[inline(always)]
+fn prefetch<T>(v: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is a hint; it reads nothing and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch(
+            (v as *const T).cast::<i8>(),
+            std::arch::x86_64::_MM_HINT_T0,
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 #[inline(always)]

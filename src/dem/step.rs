@@ -17,7 +17,7 @@
 
 use rayon::prelude::*;
 
-use super::forces::Hot;
+use super::forces::{Hot, HotX};
 use super::particles::{rotate, rotate_inv, turn, SPHERE};
 use super::world::Dem;
 use crate::math::{Real, Vec3};
@@ -118,10 +118,14 @@ impl Dem {
             .zip(ps.x[..n].par_iter_mut())
             .zip(ps.q[..n].par_iter_mut())
             .zip(ps.vp[..n].par_iter_mut().zip(ps.wp[..n].par_iter_mut()))
-            .zip(self.hot[..n].par_iter_mut())
+            .zip(
+                self.hot[..n]
+                    .par_iter_mut()
+                    .zip(self.hot_x[..n].par_iter_mut()),
+            )
             .enumerate()
             .with_min_len(KICK_CHUNK)
-            .map(|(i, (((((v, w), x), q), (vp, wp)), hot))| {
+            .map(|(i, (((((v, w), x), q), (vp, wp)), (hot, hot_x)))| {
                 if close {
                     close_kick(h, f[i], t[i], m[i], inertia[i], shape[i], *q, v, w);
                 }
@@ -155,9 +159,11 @@ impl Dem {
                     }
                     *wp = angular_velocity(*q, inertia[i], l);
                 }
-                *hot = Hot {
+                *hot_x = HotX {
                     x: *x,
                     r: radius[i],
+                };
+                *hot = Hot {
                     v: *vp,
                     m: m[i],
                     w: *wp,

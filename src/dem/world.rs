@@ -84,6 +84,8 @@ pub struct Dem {
     /// Walls each owned particle may touch before the next rebuild (`walls::near_mask`).
     pub(crate) wall_near: Vec<u64>,
     pub(crate) hot: Vec<super::forces::Hot>,
+    /// Position and radius, packed per particle (the pair stage's distance test).
+    pub(crate) hot_x: Vec<super::forces::HotX>,
 }
 
 /// What to build a `Dem` from: the particles of every rank may be given on every rank
@@ -262,6 +264,7 @@ impl Dem {
             started: false,
             wall_near: Vec::new(),
             hot: Vec::new(),
+            hot_x: Vec::new(),
         };
         dem.reset_vertex_shear();
         dem.rebuild(comm);
