@@ -11,7 +11,10 @@
 use rayon::prelude::*;
 
 use super::broad::SphereOut;
-use super::kernel::{rolling_torque, sphere_wall, spring_dashpot, Approach};
+use super::kernel::{
+    hooke_history_lanes, rolling_torque, sphere_wall, spring_dashpot, Approach, ApproachLanes,
+    HookeHistory, LANES,
+};
 use super::nonsphere;
 use super::particles::SPHERE;
 use super::world::Dem;
@@ -71,6 +74,48 @@ impl Dem {
     /// to `out` for b. Chunks of particles are fixed slices, so each a is summed by
     /// one task in run order.
     fn sphere_pairs(&mut self) {
+        match HookeHistory::of(&self.pair_law) {
+            Some(law) => self.sphere_pairs_lanes(law),
+            None => self.sphere_pairs_scalar(),
+        }
+    }
+
+    /// `sphere_pairs` for the bench's law (`HookeHistory`): the touching pairs go to
+    /// the kernel `LANES` at a time (`kernel::hooke_history_lanes`, the same bits as
+    /// `spring_dashpot`), so that their long dependency chains overlap; each pair's
+    /// force still joins its a's sum in run order.
+    fn sphere_pairs_lanes(&mut self, law: HookeHistory) {
+        let n_all = self.particles.len();
+        let list = &mut self.list;
+        let (hot, hot_x) = (&self.hot, &self.hot_x);
+        let dt = self.dt;
+        let rs = &list.run_start;
+        let tasks = split_tasks(
+            n_all,
+            rs,
+            &list.pairs[..list.n_sphere],
+            &mut list.shear[..list.n_sphere],
+            &mut list.out[..],
+            &mut list.touched[..],
+            &mut self.particles.f[..],
+            &mut self.particles.t[..],
+        );
+        tasks
+            .into_par_iter()
+            .for_each(|(a0, pairs, shear, out, touched, f, t)| {
+                let ctx = LaneCtx {
+                    law: &law,
+                    dt,
+                    hot,
+                    hot_x,
+                    pairs,
+                    a0,
+                };
+                lanes_task(&ctx, shear, out, touched, f, t);
+            });
+    }
+
+    fn sphere_pairs_scalar(&mut self) {
         let n_all = self.particles.len();
         let n_own = self.particles.n_owned;
         let list = &mut self.list;
@@ -339,6 +384,172 @@ pub struct Hot {
 pub struct HotX {
     pub x: Vec3,
     pub r: Real,
+}
+
+/// The pair stage's tasks: chunks of `PARTICLE_CHUNK` particles a, with their runs of
+/// pairs, histories, results and touch flags, and their force and torque rows.
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+fn split_tasks<'a>(
+    n_all: usize,
+    rs: &[u32],
+    mut pr: &'a [[u32; 2]],
+    mut sr: &'a mut [Vec3],
+    mut or: &'a mut [SphereOut],
+    mut wr: &'a mut [u8],
+    mut fr: &'a mut [Vec3],
+    mut tr: &'a mut [Vec3],
+) -> Vec<(
+    usize,
+    &'a [[u32; 2]],
+    &'a mut [Vec3],
+    &'a mut [SphereOut],
+    &'a mut [u8],
+    &'a mut [Vec3],
+    &'a mut [Vec3],
+)> {
+    let mut tasks = Vec::with_capacity(n_all.div_ceil(PARTICLE_CHUNK));
+    let mut a0 = 0;
+    while a0 < n_all {
+        let a1 = (a0 + PARTICLE_CHUNK).min(n_all);
+        let len = (rs[a1] - rs[a0]) as usize;
+        let (p, p2) = pr.split_at(len);
+        let (s, s2) = std::mem::take(&mut sr).split_at_mut(len);
+        let (o, o2) = std::mem::take(&mut or).split_at_mut(len);
+        let (w, w2) = std::mem::take(&mut wr).split_at_mut(len);
+        let m = a1 - a0;
+        let (f, f2) = std::mem::take(&mut fr).split_at_mut(m);
+        let (t, t2) = std::mem::take(&mut tr).split_at_mut(m);
+        tasks.push((a0, p, s, o, w, f, t));
+        (pr, sr, or, wr, fr, tr) = (p2, s2, o2, w2, f2, t2);
+        a0 = a1;
+    }
+    tasks
+}
+
+/// One task of `sphere_pairs_lanes`: the pairs of one chunk of particles a.
+fn lanes_task(
+    ctx: &LaneCtx,
+    shear: &mut [Vec3],
+    out: &mut [SphereOut],
+    touched: &mut [u8],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+) {
+    let (pairs, hot, hot_x) = (ctx.pairs, ctx.hot, ctx.hot_x);
+    // Sums in f and t for every a of the chunk (ghosts' are not used).
+    f.fill([0.0; 3]);
+    t.fill([0.0; 3]);
+    let mut group = [0u32; LANES];
+    let mut filled = 0;
+    for k in 0..pairs.len() {
+        if let Some(p) = pairs.get(k + PREFETCH) {
+            prefetch(&hot_x[p[1] as usize]);
+            prefetch(&hot[p[1] as usize]);
+        }
+        let [a, b] = pairs[k];
+        let (xa, xb) = (&hot_x[a as usize], &hot_x[b as usize]);
+        let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let radsum = xa.r + xb.r;
+        // No branch on the outcome (half the listed pairs touch, at
+        // random): the pair joins the group, which only counts it if it
+        // touches.
+        let touch = rsq < radsum * radsum;
+        if !touch & (touched[k] != 0) {
+            // Just parted: forget the history and the result.
+            shear[k] = [0.0; 3];
+            out[k] = SphereOut::default();
+        }
+        touched[k] = touch as u8;
+        group[filled] = k as u32;
+        filled += touch as usize;
+        if filled == LANES {
+            ctx.flush(&group, LANES, shear, out, f, t);
+            filled = 0;
+        }
+    }
+    if filled > 0 {
+        // Pad with the last pair (computed, not stored).
+        for l in filled..LANES {
+            group[l] = group[filled - 1];
+        }
+        ctx.flush(&group, filled, shear, out, f, t);
+    }
+}
+
+/// What a group of `LANES` touching pairs reads.
+struct LaneCtx<'a> {
+    law: &'a HookeHistory,
+    dt: Real,
+    hot: &'a [Hot],
+    hot_x: &'a [HotX],
+    pairs: &'a [[u32; 2]],
+    a0: usize,
+}
+
+impl LaneCtx<'_> {
+    /// The contact law on the pairs `group` (task-local indices), of which the first
+    /// `live` are stored: history, result, and the force and torque sums of a.
+    #[inline(always)]
+    fn flush(
+        &self,
+        group: &[u32; LANES],
+        live: usize,
+        shear: &mut [Vec3],
+        out: &mut [SphereOut],
+        f: &mut [Vec3],
+        t: &mut [Vec3],
+    ) {
+        let (pairs, hot, hot_x) = (self.pairs, self.hot, self.hot_x);
+        let mut c = ApproachLanes::default();
+        let mut sh = [[0.0; LANES]; 3];
+        for l in 0..LANES {
+            let k = group[l] as usize;
+            let [a, b] = pairs[k];
+            let (a, b) = (a as usize, b as usize);
+            let one = approach((&hot_x[a], &hot[a]), (&hot_x[b], &hot[b]));
+            for q in 0..3 {
+                c.d[q][l] = one.d[q];
+                c.vr[q][l] = one.vr[q];
+                c.wr[q][l] = one.wr[q];
+                sh[q][l] = shear[k][q];
+            }
+            c.rsq[l] = one.rsq;
+            c.radsum[l] = one.radsum;
+            c.meff[l] = one.meff;
+        }
+        let (pf, pt) = hooke_history_lanes(self.law, &c, self.dt, &mut sh);
+        for (l, &k) in group[..live].iter().enumerate() {
+            let k = k as usize;
+            shear[k] = [sh[0][l], sh[1][l], sh[2][l]];
+            let fk = [pf[0][l], pf[1][l], pf[2][l]];
+            let tk = [pt[0][l], pt[1][l], pt[2][l]];
+            let la = pairs[k][0] as usize - self.a0;
+            add(&mut f[la], fk);
+            add(&mut t[la], tk);
+            out[k] = SphereOut { f: fk, tor: tk };
+        }
+    }
+}
+
+/// The approach of two spheres as `kernel::sphere_sphere` computes it.
+#[inline(always)]
+fn approach((xa, ha): (&HotX, &Hot), (xb, hb): (&HotX, &Hot)) -> Approach {
+    let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+    let radsum = xa.r + xb.r;
+    Approach {
+        d,
+        rsq: d[0] * d[0] + d[1] * d[1] + d[2] * d[2],
+        radsum,
+        vr: [ha.v[0] - hb.v[0], ha.v[1] - hb.v[1], ha.v[2] - hb.v[2]],
+        wr: [
+            xa.r * ha.w[0] + xb.r * hb.w[0],
+            xa.r * ha.w[1] + xb.r * hb.w[1],
+            xa.r * ha.w[2] + xb.r * hb.w[2],
+        ],
+        meff: ha.m * hb.m / (ha.m + hb.m),
+        reff: xa.r * xb.r / radsum,
+    }
 }
 
 /// Ask for the cache line of `v` ahead of its use (no effect on results).
