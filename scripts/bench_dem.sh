@@ -23,9 +23,12 @@ export OCTOGRAIN_DEM_BED=$tmp/octograin-bed.bin
 
 # particle-steps/s from a LAMMPS/LIGGGHTS log: "Loop time of T on P procs for N steps with A atoms",
 # and per CPU second of one process from "C% CPU use with P MPI tasks" (on a loaded
-# machine a process gets C% of the wall time).
+# machine a process gets C% of the wall time). LIGGGHTS prints no CPU use: then the
+# user + system seconds of the whole run over P (file $2, from bash `time`; setup and
+# reading the restart included, so a slight underestimate of the rate).
 loop_rate() { awk '/^Loop time of/ {t=$4; n=$9; a=$12} END {if (t > 0) printf "%.4e\n", a*n/t}' "$1"; }
-cpu_rate() { awk '/^Loop time of/ {t=$4; n=$9; a=$12} /% CPU use/ {c=$1+0} END {if (t > 0 && c > 0) printf "%.4e\n", a*n/(t*c/100)}' "$1"; }
+cpu_rate() { awk -v cpu="$(cat "$2" 2>/dev/null)" '/^Loop time of/ {t=$4; p=$6; n=$9; a=$12} /% CPU use/ {c=$1+0}
+  END {if (t > 0 && c > 0) printf "%.4e\n", a*n/(t*c/100); else if (t > 0 && cpu > 0) printf "%.4e\n", a*n/(cpu/p)}' "$1"; }
 
 peer() { # name binary dir
   local name=$1 bin=$2 dir=$3
@@ -34,11 +37,14 @@ peer() { # name binary dir
   ( cd "$tmp/$name"
     [ -s settled.restart ] || $MPIRUN -n 2 "$bin" -in in.settle -var nsettle 30000 -log log.settle >/dev/null
     for np in 1 2; do
-      $MPIRUN -n $np "$bin" -in in.bench -var nrun 20000 -log log.bench$np >/dev/null
+      # CPU seconds (user + system) of all processes of the run, for logs without CPU use.
+      TIMEFORMAT='%U %S'
+      { time $MPIRUN -n $np "$bin" -in in.bench -var nrun 20000 -log log.bench$np >/dev/null; } 2> cpu$np.raw
+      tail -n 1 cpu$np.raw | awk '{print $1 + $2}' > cpu$np
     done )
   for np in 1 2; do
     RATE[$name,$np]=$(loop_rate "$tmp/$name/log.bench$np")
-    CPU[$name,$np]=$(cpu_rate "$tmp/$name/log.bench$np")
+    CPU[$name,$np]=$(cpu_rate "$tmp/$name/log.bench$np" "$tmp/$name/cpu$np")
     echo "$name $np process(es): ${RATE[$name,$np]} particle-steps/s, ${CPU[$name,$np]} per CPU second"
   done
 }

@@ -4,8 +4,12 @@
 //! gravity. The order of every floating-point sum is fixed, so forces do not depend
 //! on thread or rank count; no atomics, no per-step allocation.
 //!
-//! Sphere pairs take a flat loop over the packed `Hot` records (position, radius,
-//! predicted velocities, mass: two cache lines per particle); pairs with a
+//! Sphere pairs take a flat loop over packed records: `HotX` (position, radius; 32 B)
+//! for the distance test of every listed pair, `Hot` (predicted velocities, mass) for
+//! the touching ones. A pair that neither touches nor touched at the last step is
+//! not written (`PairList::touched`). With the bench's law (LAMMPS
+//! `gran/hooke/history`) the touching pairs go to the kernel four at a time
+//! (`kernel::hooke_history_lanes`, the bits of `spring_dashpot`); pairs with a
 //! non-spherical body go through `nonsphere::body_body` (parry3d).
 
 use rayon::prelude::*;
