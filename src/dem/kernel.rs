@@ -357,8 +357,8 @@ pub fn hooke_history_lanes(
                         fs[k][l] *= ratio;
                     }
                 } else {
-                    for k in 0..3 {
-                        fs[k][l] = 0.0;
+                    for row in fs.iter_mut() {
+                        row[l] = 0.0;
                     }
                 }
             }
