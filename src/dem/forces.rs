@@ -4,14 +4,21 @@
 //! gravity. The order of every floating-point sum is fixed, so forces do not depend
 //! on thread or rank count; no atomics, no per-step allocation.
 //!
-//! Sphere pairs take a flat loop over the packed `Hot` records (position, radius,
-//! predicted velocities, mass: two cache lines per particle); pairs with a
+//! Sphere pairs take a flat loop over packed records: `HotX` (position, radius; 32 B)
+//! for the distance test of every listed pair, `Hot` (predicted velocities, mass) for
+//! the touching ones. A pair that neither touches nor touched at the last step is
+//! not written (`PairList::touched`). With the bench's law (LAMMPS
+//! `gran/hooke/history`) the touching pairs go to the kernel four at a time
+//! (`kernel::hooke_history_lanes`, the bits of `spring_dashpot`); pairs with a
 //! non-spherical body go through `nonsphere::body_body` (parry3d).
 
 use rayon::prelude::*;
 
 use super::broad::SphereOut;
-use super::kernel::{rolling_torque, sphere_sphere, sphere_wall};
+use super::kernel::{
+    hooke_history_lanes, rolling_torque, sphere_wall, spring_dashpot, Approach, ApproachLanes,
+    HookeHistory, LANES,
+};
 use super::nonsphere;
 use super::particles::SPHERE;
 use super::world::Dem;
@@ -22,6 +29,10 @@ use std::time::Instant;
 const GATHER_CHUNK: usize = 1024;
 /// Particles (runs of sphere pairs) per rayon task of the pair stage.
 const PARTICLE_CHUNK: usize = 512;
+/// Pairs ahead whose partner the pair stage prefetches.
+const PREFETCH: usize = 8;
+/// Particles ahead whose results the gather prefetches.
+const PREFETCH_AHEAD: usize = 4;
 
 impl Dem {
     pub(crate) fn compute_forces(&mut self) {
@@ -40,16 +51,20 @@ impl Dem {
         let ps = &self.particles;
         let n = ps.len();
         self.hot.resize(n, Hot::default());
+        self.hot_x.resize(n, HotX::default());
         self.hot[from..]
             .par_chunks_mut(GATHER_CHUNK)
+            .zip(self.hot_x[from..].par_chunks_mut(GATHER_CHUNK))
             .enumerate()
-            .for_each(|(c, hot)| {
+            .for_each(|(c, (hot, hx))| {
                 let o = from + c * GATHER_CHUNK;
-                for (k, h) in hot.iter_mut().enumerate() {
+                for (k, (h, hx)) in hot.iter_mut().zip(hx.iter_mut()).enumerate() {
                     let i = o + k;
-                    *h = Hot {
+                    *hx = HotX {
                         x: ps.x[i],
                         r: ps.radius[i],
+                    };
+                    *h = Hot {
                         v: ps.vp[i],
                         m: ps.mass[i],
                         w: ps.wp[i],
@@ -63,20 +78,63 @@ impl Dem {
     /// to `out` for b. Chunks of particles are fixed slices, so each a is summed by
     /// one task in run order.
     fn sphere_pairs(&mut self) {
+        match HookeHistory::of(&self.pair_law) {
+            Some(law) => self.sphere_pairs_lanes(law),
+            None => self.sphere_pairs_scalar(),
+        }
+    }
+
+    /// `sphere_pairs` for the bench's law (`HookeHistory`): the touching pairs go to
+    /// the kernel `LANES` at a time (`kernel::hooke_history_lanes`, the same bits as
+    /// `spring_dashpot`), so that their long dependency chains overlap; each pair's
+    /// force still joins its a's sum in run order.
+    fn sphere_pairs_lanes(&mut self, law: HookeHistory) {
+        let n_all = self.particles.len();
+        let list = &mut self.list;
+        let (hot, hot_x) = (&self.hot, &self.hot_x);
+        let dt = self.dt;
+        let rs = &list.run_start;
+        let tasks = split_tasks(
+            n_all,
+            rs,
+            &list.pairs[..list.n_sphere],
+            &mut list.shear[..list.n_sphere],
+            &mut list.out[..],
+            &mut list.touched[..],
+            &mut self.particles.f[..],
+            &mut self.particles.t[..],
+        );
+        tasks
+            .into_par_iter()
+            .for_each(|(a0, pairs, shear, out, touched, f, t)| {
+                let ctx = LaneCtx {
+                    law: &law,
+                    dt,
+                    hot,
+                    hot_x,
+                    pairs,
+                    a0,
+                };
+                lanes_task(&ctx, shear, out, touched, f, t);
+            });
+    }
+
+    fn sphere_pairs_scalar(&mut self) {
         let n_all = self.particles.len();
         let n_own = self.particles.n_owned;
         let list = &mut self.list;
-        let hot = &self.hot;
+        let (hot, hot_x) = (&self.hot, &self.hot_x);
         let law = &self.pair_law;
         let mu_r = law.law.rolling;
         let dt = self.dt;
         let rs = &list.run_start;
         // Split pairs, histories and results at the chunk boundaries.
         let mut tasks = Vec::with_capacity(n_all.div_ceil(PARTICLE_CHUNK));
-        let (mut pr, mut sr, mut or) = (
+        let (mut pr, mut sr, mut or, mut wr) = (
             &list.pairs[..list.n_sphere],
             &mut list.shear[..list.n_sphere],
             &mut list.out[..],
+            &mut list.touched[..],
         );
         let (mut fr, mut tr) = (&mut self.particles.f[..], &mut self.particles.t[..]);
         let mut a0 = 0;
@@ -86,68 +144,88 @@ impl Dem {
             let (p, p2) = pr.split_at(len);
             let (s, s2) = std::mem::take(&mut sr).split_at_mut(len);
             let (o, o2) = std::mem::take(&mut or).split_at_mut(len);
+            let (w, w2) = std::mem::take(&mut wr).split_at_mut(len);
             let m = a1 - a0;
             let (f, f2) = std::mem::take(&mut fr).split_at_mut(m);
             let (t, t2) = std::mem::take(&mut tr).split_at_mut(m);
-            tasks.push((a0, p, s, o, f, t));
-            (pr, sr, or, fr, tr) = (p2, s2, o2, f2, t2);
+            tasks.push((a0, p, s, o, w, f, t));
+            (pr, sr, or, wr, fr, tr) = (p2, s2, o2, w2, f2, t2);
             a0 = a1;
         }
         tasks
             .into_par_iter()
-            .for_each(|(a0, pairs, shear, out, f, t)| {
+            .for_each(|(a0, pairs, shear, out, touched, f, t)| {
                 let base = rs[a0] as usize;
                 for (da, (fa, ta)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
                     let a = a0 + da;
                     let (lo, hi) = (rs[a] as usize - base, rs[a + 1] as usize - base);
-                    let ha = &hot[a];
+                    let (xa, ha) = (&hot_x[a], &hot[a]);
                     let mut fs = [0.0; 3];
                     let mut tor = [0.0; 3];
                     for k in lo..hi {
-                        let hb = &hot[pairs[k][1] as usize];
-                        out[k] = match sphere_sphere(
-                            law,
-                            dt,
-                            (ha.x, hb.x),
-                            (ha.v, hb.v),
-                            (ha.w, hb.w),
-                            (ha.r, hb.r),
-                            (ha.m, hb.m),
-                            &mut shear[k],
-                        ) {
-                            Some(c) if mu_r == 0.0 => {
-                                add(&mut fs, c.f);
-                                add(&mut tor, c.tor);
-                                SphereOut { f: c.f, tor: c.tor }
+                        if let Some(p) = pairs.get(k + PREFETCH) {
+                            prefetch(&hot_x[p[1] as usize]);
+                        }
+                        let b = pairs[k][1] as usize;
+                        let xb = &hot_x[b];
+                        let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+                        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        let radsum = xa.r + xb.r;
+                        if rsq >= radsum * radsum {
+                            if touched[k] != 0 {
+                                // Just parted: forget the history and the result.
+                                touched[k] = 0;
+                                shear[k] = [0.0; 3];
+                                out[k] = SphereOut::default();
                             }
-                            Some(c) => {
-                                // The rolling torque M (on a; −M on b) folded into each
-                                // side's torque kernel: −r_a (tor − M/r_a) = −r_a tor + M,
-                                // and only b reads `out`.
-                                let wrel =
-                                    [ha.w[0] - hb.w[0], ha.w[1] - hb.w[1], ha.w[2] - hb.w[2]];
-                                let reff = ha.r * hb.r / (ha.r + hb.r);
-                                let m = rolling_torque(mu_r, reff, c.fn_mag, wrel);
-                                let (ia, ib) = (1.0 / ha.r, 1.0 / hb.r);
-                                add(&mut fs, c.f);
-                                add(
-                                    &mut tor,
-                                    [
-                                        c.tor[0] - m[0] * ia,
-                                        c.tor[1] - m[1] * ia,
-                                        c.tor[2] - m[2] * ia,
-                                    ],
-                                );
-                                SphereOut {
-                                    f: c.f,
-                                    tor: [
-                                        c.tor[0] + m[0] * ib,
-                                        c.tor[1] + m[1] * ib,
-                                        c.tor[2] + m[2] * ib,
-                                    ],
-                                }
+                            continue;
+                        }
+                        touched[k] = 1;
+                        let hb = &hot[b];
+                        // As `kernel::sphere_sphere`.
+                        let c = Approach {
+                            d,
+                            rsq,
+                            radsum,
+                            vr: [ha.v[0] - hb.v[0], ha.v[1] - hb.v[1], ha.v[2] - hb.v[2]],
+                            wr: [
+                                xa.r * ha.w[0] + xb.r * hb.w[0],
+                                xa.r * ha.w[1] + xb.r * hb.w[1],
+                                xa.r * ha.w[2] + xb.r * hb.w[2],
+                            ],
+                            meff: ha.m * hb.m / (ha.m + hb.m),
+                            reff: xa.r * xb.r / radsum,
+                        };
+                        let c = spring_dashpot(law, &c, dt, &mut shear[k]);
+                        out[k] = if mu_r == 0.0 {
+                            add(&mut fs, c.f);
+                            add(&mut tor, c.tor);
+                            SphereOut { f: c.f, tor: c.tor }
+                        } else {
+                            // The rolling torque M (on a; −M on b) folded into each
+                            // side's torque kernel: −r_a (tor − M/r_a) = −r_a tor + M,
+                            // and only b reads `out`.
+                            let wrel = [ha.w[0] - hb.w[0], ha.w[1] - hb.w[1], ha.w[2] - hb.w[2]];
+                            let reff = xa.r * xb.r / (xa.r + xb.r);
+                            let m = rolling_torque(mu_r, reff, c.fn_mag, wrel);
+                            let (ia, ib) = (1.0 / xa.r, 1.0 / xb.r);
+                            add(&mut fs, c.f);
+                            add(
+                                &mut tor,
+                                [
+                                    c.tor[0] - m[0] * ia,
+                                    c.tor[1] - m[1] * ia,
+                                    c.tor[2] - m[2] * ia,
+                                ],
+                            );
+                            SphereOut {
+                                f: c.f,
+                                tor: [
+                                    c.tor[0] + m[0] * ib,
+                                    c.tor[1] + m[1] * ib,
+                                    c.tor[2] + m[2] * ib,
+                                ],
                             }
-                            None => SphereOut::default(),
                         };
                     }
                     if a < n_own {
@@ -208,6 +286,16 @@ impl Dem {
                 let o = c * GATHER_CHUNK;
                 for k in 0..fc.len() {
                     let i = o + k;
+                    // The results a few particles ahead, on their way to the cache.
+                    if i + PREFETCH_AHEAD < n {
+                        let j = i + PREFETCH_AHEAD;
+                        let (lo, hi) = (list.inc_start[j] as usize, list.inc_start[j + 1] as usize);
+                        for &e in &list.inc[lo..hi] {
+                            if (e >> 1) < ns {
+                                prefetch(&list.out[(e >> 1) as usize]);
+                            }
+                        }
+                    }
                     // The sphere pairs where i is a, summed by the pair stage.
                     let mut fs = fc[k];
                     let mut tor = tc[k];
@@ -231,8 +319,8 @@ impl Dem {
                             }
                         }
                     }
-                    let h = &hot[i];
-                    let r = h.r;
+                    let (h, hx) = (&hot[i], &this.hot_x[i]);
+                    let r = hx.r;
                     if nw > 0 {
                         let wshear = &mut wc[k * nw..(k + 1) * nw];
                         if ps.shape[i] == SPHERE {
@@ -244,7 +332,7 @@ impl Dem {
                                     break;
                                 }
                                 let (w, s) = (&this.walls[kw], &mut wshear[kw]);
-                                if w.cylinder.is_some() && !w.in_span(h.x, 0.0) {
+                                if w.cylinder.is_some() && !w.in_span(hx.x, 0.0) {
                                     // Past the end of a cylinder's side: no contact.
                                     if *s != [0.0; 3] {
                                         *s = [0.0; 3];
@@ -254,9 +342,9 @@ impl Dem {
                                 if let Some(c) = sphere_wall(
                                     &this.wall_law,
                                     this.dt,
-                                    (h.x, h.v, h.w),
+                                    (hx.x, h.v, h.w),
                                     (r, h.m),
-                                    w.local(h.x),
+                                    w.local(hx.x),
                                     s,
                                 ) {
                                     add(&mut fs, c.f);
@@ -286,14 +374,201 @@ impl Dem {
     }
 }
 
-/// A particle's state as the sphere kernel reads it.
+/// A particle's predicted velocities and mass, as the sphere kernel reads them.
 #[derive(Clone, Copy, Default)]
 pub struct Hot {
-    pub x: Vec3,
-    pub r: Real,
     pub v: Vec3,
     pub m: Real,
     pub w: Vec3,
+}
+
+/// A particle's position and radius (the distance test), one per half cache line.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(32))]
+pub struct HotX {
+    pub x: Vec3,
+    pub r: Real,
+}
+
+/// The pair stage's tasks: chunks of `PARTICLE_CHUNK` particles a, with their runs of
+/// pairs, histories, results and touch flags, and their force and torque rows.
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+fn split_tasks<'a>(
+    n_all: usize,
+    rs: &[u32],
+    mut pr: &'a [[u32; 2]],
+    mut sr: &'a mut [Vec3],
+    mut or: &'a mut [SphereOut],
+    mut wr: &'a mut [u8],
+    mut fr: &'a mut [Vec3],
+    mut tr: &'a mut [Vec3],
+) -> Vec<(
+    usize,
+    &'a [[u32; 2]],
+    &'a mut [Vec3],
+    &'a mut [SphereOut],
+    &'a mut [u8],
+    &'a mut [Vec3],
+    &'a mut [Vec3],
+)> {
+    let mut tasks = Vec::with_capacity(n_all.div_ceil(PARTICLE_CHUNK));
+    let mut a0 = 0;
+    while a0 < n_all {
+        let a1 = (a0 + PARTICLE_CHUNK).min(n_all);
+        let len = (rs[a1] - rs[a0]) as usize;
+        let (p, p2) = pr.split_at(len);
+        let (s, s2) = std::mem::take(&mut sr).split_at_mut(len);
+        let (o, o2) = std::mem::take(&mut or).split_at_mut(len);
+        let (w, w2) = std::mem::take(&mut wr).split_at_mut(len);
+        let m = a1 - a0;
+        let (f, f2) = std::mem::take(&mut fr).split_at_mut(m);
+        let (t, t2) = std::mem::take(&mut tr).split_at_mut(m);
+        tasks.push((a0, p, s, o, w, f, t));
+        (pr, sr, or, wr, fr, tr) = (p2, s2, o2, w2, f2, t2);
+        a0 = a1;
+    }
+    tasks
+}
+
+/// One task of `sphere_pairs_lanes`: the pairs of one chunk of particles a.
+fn lanes_task(
+    ctx: &LaneCtx,
+    shear: &mut [Vec3],
+    out: &mut [SphereOut],
+    touched: &mut [u8],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+) {
+    let (pairs, hot, hot_x) = (ctx.pairs, ctx.hot, ctx.hot_x);
+    // Sums in f and t for every a of the chunk (ghosts' are not used).
+    f.fill([0.0; 3]);
+    t.fill([0.0; 3]);
+    let mut group = [0u32; LANES];
+    let mut filled = 0;
+    for k in 0..pairs.len() {
+        if let Some(p) = pairs.get(k + PREFETCH) {
+            prefetch(&hot_x[p[1] as usize]);
+            prefetch(&hot[p[1] as usize]);
+        }
+        let [a, b] = pairs[k];
+        let (xa, xb) = (&hot_x[a as usize], &hot_x[b as usize]);
+        let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let radsum = xa.r + xb.r;
+        // No branch on the outcome (half the listed pairs touch, at
+        // random): the pair joins the group, which only counts it if it
+        // touches.
+        let touch = rsq < radsum * radsum;
+        if !touch & (touched[k] != 0) {
+            // Just parted: forget the history and the result.
+            shear[k] = [0.0; 3];
+            out[k] = SphereOut::default();
+        }
+        touched[k] = touch as u8;
+        group[filled] = k as u32;
+        filled += touch as usize;
+        if filled == LANES {
+            ctx.flush(&group, LANES, shear, out, f, t);
+            filled = 0;
+        }
+    }
+    if filled > 0 {
+        // Pad with the last pair (computed, not stored).
+        for l in filled..LANES {
+            group[l] = group[filled - 1];
+        }
+        ctx.flush(&group, filled, shear, out, f, t);
+    }
+}
+
+/// What a group of `LANES` touching pairs reads.
+struct LaneCtx<'a> {
+    law: &'a HookeHistory,
+    dt: Real,
+    hot: &'a [Hot],
+    hot_x: &'a [HotX],
+    pairs: &'a [[u32; 2]],
+    a0: usize,
+}
+
+impl LaneCtx<'_> {
+    /// The contact law on the pairs `group` (task-local indices), of which the first
+    /// `live` are stored: history, result, and the force and torque sums of a.
+    #[inline(always)]
+    fn flush(
+        &self,
+        group: &[u32; LANES],
+        live: usize,
+        shear: &mut [Vec3],
+        out: &mut [SphereOut],
+        f: &mut [Vec3],
+        t: &mut [Vec3],
+    ) {
+        let (pairs, hot, hot_x) = (self.pairs, self.hot, self.hot_x);
+        let mut c = ApproachLanes::default();
+        let mut sh = [[0.0; LANES]; 3];
+        for l in 0..LANES {
+            let k = group[l] as usize;
+            let [a, b] = pairs[k];
+            let (a, b) = (a as usize, b as usize);
+            let one = approach((&hot_x[a], &hot[a]), (&hot_x[b], &hot[b]));
+            for q in 0..3 {
+                c.d[q][l] = one.d[q];
+                c.vr[q][l] = one.vr[q];
+                c.wr[q][l] = one.wr[q];
+                sh[q][l] = shear[k][q];
+            }
+            c.rsq[l] = one.rsq;
+            c.radsum[l] = one.radsum;
+            c.meff[l] = one.meff;
+        }
+        let (pf, pt) = hooke_history_lanes(self.law, &c, self.dt, &mut sh);
+        for (l, &k) in group[..live].iter().enumerate() {
+            let k = k as usize;
+            shear[k] = [sh[0][l], sh[1][l], sh[2][l]];
+            let fk = [pf[0][l], pf[1][l], pf[2][l]];
+            let tk = [pt[0][l], pt[1][l], pt[2][l]];
+            let la = pairs[k][0] as usize - self.a0;
+            add(&mut f[la], fk);
+            add(&mut t[la], tk);
+            out[k] = SphereOut { f: fk, tor: tk };
+        }
+    }
+}
+
+/// The approach of two spheres as `kernel::sphere_sphere` computes it.
+#[inline(always)]
+fn approach((xa, ha): (&HotX, &Hot), (xb, hb): (&HotX, &Hot)) -> Approach {
+    let d = [xa.x[0] - xb.x[0], xa.x[1] - xb.x[1], xa.x[2] - xb.x[2]];
+    let radsum = xa.r + xb.r;
+    Approach {
+        d,
+        rsq: d[0] * d[0] + d[1] * d[1] + d[2] * d[2],
+        radsum,
+        vr: [ha.v[0] - hb.v[0], ha.v[1] - hb.v[1], ha.v[2] - hb.v[2]],
+        wr: [
+            xa.r * ha.w[0] + xb.r * hb.w[0],
+            xa.r * ha.w[1] + xb.r * hb.w[1],
+            xa.r * ha.w[2] + xb.r * hb.w[2],
+        ],
+        meff: ha.m * hb.m / (ha.m + hb.m),
+        reff: xa.r * xb.r / radsum,
+    }
+}
+
+/// Ask for the cache line of `v` ahead of its use (no effect on results).
+#[inline(always)]
+fn prefetch<T>(v: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is a hint; it reads nothing and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch(
+            (v as *const T).cast::<i8>(),
+            std::arch::x86_64::_MM_HINT_T0,
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 #[inline(always)]

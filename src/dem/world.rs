@@ -90,6 +90,8 @@ pub struct Dem {
     pub(crate) hot: Vec<super::forces::Hot>,
     /// Per shape: the box it is, if it is one (box pairs take the SAT manifold).
     pub(crate) boxes: Vec<Option<super::nonsphere::BoxShape>>,
+    /// Position and radius, packed per particle (the pair stage's distance test).
+    pub(crate) hot_x: Vec<super::forces::HotX>,
 }
 
 /// What to build a `Dem` from: the particles of every rank may be given on every rank
@@ -290,6 +292,7 @@ impl Dem {
             wall_near: Vec::new(),
             hot: Vec::new(),
             boxes,
+            hot_x: Vec::new(),
         };
         dem.reset_vertex_shear();
         dem.rebuild(comm);
