@@ -198,7 +198,7 @@ fn run_here(comm: &Comm, quick: bool, json: bool) -> Result<(), DemError> {
                 rec.t_pairs, rec.t_gather, rec.t_integrate, rec.t_exchange, rec.t_rebuild
             );
             println!(
-                "contact cost: sphere-sphere {:.1} ns, cube-cube (GJK/EPA) {:.1} ns, ratio {:.1}",
+                "contact cost: sphere-sphere {:.1} ns, cube-cube (cuboid SAT manifold) {:.1} ns, ratio {:.1}",
                 cost.sphere_ns, cost.cube_cube_ns, cost.ratio
             );
         }
