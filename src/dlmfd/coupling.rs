@@ -260,6 +260,27 @@ impl Dlmfd {
         Ok(())
     }
 
+    /// Adapt `flow` to the wavelet criterion and the particles' surface shells,
+    /// repartition by the multiplier points (`points::partition_weight`), and
+    /// rebuild the constraint on the new mesh.
+    pub fn adapt(
+        &mut self,
+        comm: &Comm,
+        flow: &mut Flow,
+        adapt: &crate::flow::AdaptParams,
+        refine: &super::SurfaceRefine,
+    ) -> Result<(), DlmfdError> {
+        let domain = flow.tree.domain().clone();
+        let (ps, alpha) = (&self.particles, self.params.alpha);
+        flow.adapt_weighted(
+            comm,
+            adapt,
+            |k| refine.target(&domain, ps, k),
+            |k| super::points::partition_weight(&domain, ps, alpha, k),
+        )?;
+        self.refresh(comm, flow)
+    }
+
     fn moving(&self) -> bool {
         self.particles
             .iter()

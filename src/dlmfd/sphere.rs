@@ -172,15 +172,7 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
     let mut step_wall = 0.0;
     loop {
         if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
-            let ps = dl.particles.clone();
-            let dom = domain.clone();
-            flow.adapt_weighted(
-                comm,
-                &adapt,
-                |k| refine.target(&dom, &ps, k),
-                |k| partition_weight(&dom, &ps, alpha, k),
-            )?;
-            dl.refresh(comm, &flow)?;
+            dl.adapt(comm, &mut flow, &adapt, &refine)?;
         }
         let ts = Instant::now();
         let st = dl.step(comm, &mut flow)?;

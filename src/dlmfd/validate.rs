@@ -95,6 +95,28 @@ fn figure(
     }
 }
 
+/// A figure that is reported, not gated.
+fn reported(
+    tag: &str,
+    metric: &str,
+    value: Real,
+    cells: usize,
+    steps: u64,
+    wall_s: Real,
+) -> Figure {
+    figure(
+        tag.into(),
+        metric,
+        value,
+        0.0,
+        Real::INFINITY,
+        "reported",
+        cells,
+        steps,
+        wall_s,
+    )
+}
+
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
     if name == "sphere-drag-curve" {
         return drag_curve(comm, name, quick, out);
@@ -185,19 +207,7 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
             r.steps,
             r.wall_s,
         ));
-        let info = |metric: &str, v: Real| {
-            figure(
-                tag.clone(),
-                metric,
-                v,
-                0.0,
-                Real::INFINITY,
-                "reported",
-                r.cells,
-                r.steps,
-                r.wall_s,
-            )
-        };
+        let info = |metric: &str, v: Real| reported(&tag, metric, v, r.cells, r.steps, r.wall_s);
         figures.push(info("max cells", r.cells_max as Real));
         figures.push(info(
             "uniform-mesh cells at the surface resolution / max cells",
@@ -292,19 +302,7 @@ fn ten_cate(
             r.steps,
             r.wall_s,
         ));
-        let info = |metric: &str, v: Real| {
-            figure(
-                tag.clone(),
-                metric,
-                v,
-                0.0,
-                Real::INFINITY,
-                "reported",
-                r.cells,
-                r.steps,
-                r.wall_s,
-            )
-        };
+        let info = |metric: &str, v: Real| reported(&tag, metric, v, r.cells, r.steps, r.wall_s);
         figures.push(info("time of u_max (s)", r.t_u_max));
         figures.push(info("end time (s)", r.t));
         figures.push(info("final gap to the floor (m)", r.gap));
@@ -418,19 +416,8 @@ fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repor
                 r.steps,
                 r.wall_s,
             ));
-            let info = |metric: &str, v: Real| {
-                figure(
-                    tag.clone(),
-                    metric,
-                    v,
-                    0.0,
-                    Real::INFINITY,
-                    "reported",
-                    r.cells,
-                    r.steps,
-                    r.wall_s,
-                )
-            };
+            let info =
+                |metric: &str, v: Real| reported(&tag, metric, v, r.cells, r.steps, r.wall_s);
             figures.push(info(
                 "multiplier force / driving force",
                 r.force / r.driving,
