@@ -69,6 +69,8 @@ pub enum DlmfdError {
         time: Real,
         centre: Vec3,
     },
+    #[error("writing {path}: {message}")]
+    Output { path: String, message: String },
     #[error(transparent)]
     Flow(#[from] crate::flow::FlowError),
     #[error(transparent)]

@@ -95,6 +95,14 @@ fn figure(
     }
 }
 
+/// An output file that could not be written, named.
+fn output_error(path: &Path, e: impl std::fmt::Display) -> DlmfdError {
+    DlmfdError::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
 /// A figure that is reported, not gated.
 fn reported(
     tag: &str,
@@ -219,11 +227,7 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
         figures.push(info("boundary points", r.boundary_points as Real));
         if let (Some(dir), true) = (out, comm.is_root()) {
             let path = dir.join(format!("{name}-{n}.csv"));
-            let mut f = std::fs::File::create(&path).map_err(|e| DlmfdError::Param {
-                what: "output file",
-                value: Real::NAN,
-                allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
-            })?;
+            let mut f = std::fs::File::create(&path).map_err(|e| output_error(&path, e))?;
             let _ = writeln!(f, "t,cd");
             for (t, cd) in &r.history {
                 let _ = writeln!(f, "{t},{cd}");
@@ -316,11 +320,7 @@ fn ten_cate(
             let text: String = std::iter::once("t,z,w\n".to_string())
                 .chain(r.history.iter().map(|(t, z, w)| format!("{t},{z},{w}\n")))
                 .collect();
-            std::fs::write(&path, text).map_err(|e| DlmfdError::Param {
-                what: "output file",
-                value: Real::NAN,
-                allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
-            })?;
+            std::fs::write(&path, text).map_err(|e| output_error(&path, e))?;
         }
         curves.push((
             format!("{:.0} cells/D", run.cells_per_d()),
@@ -359,11 +359,7 @@ fn ten_cate(
                 log_y: false,
             },
         )
-        .map_err(|e| DlmfdError::Param {
-            what: "plot",
-            value: Real::NAN,
-            allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
-        })?;
+        .map_err(|e| output_error(&path, e))?;
     }
     Ok(Report {
         name: name.into(),
@@ -495,11 +491,7 @@ fn drag_curve(
                 log_y: true,
             },
         )
-        .map_err(|e| DlmfdError::Param {
-            what: "plot",
-            value: Real::NAN,
-            allowed: Box::leak(format!("{}: {e}", path.display()).into_boxed_str()),
-        })?;
+        .map_err(|e| output_error(&path, e))?;
     }
     Ok(Report {
         name: name.into(),
