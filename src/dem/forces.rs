@@ -10,17 +10,24 @@
 //! not written (`PairList::touched`). With the bench's law (LAMMPS
 //! `gran/hooke/history`) the touching pairs go to the kernel four at a time
 //! (`kernel::hooke_history_lanes`, the bits of `spring_dashpot`); pairs with a
-//! non-spherical body go through `nonsphere::body_body` (parry3d).
+//! non-spherical body go through `nonsphere::body_body` (parry3d). The four-pair
+//! kernel is compiled twice, for the x86-64 baseline and for AVX2, chosen at run
+//! time (`lanes_task_best`; the same bits on both).
+//!
+//! The gather of one particle is `GatherCtx`: `gather_stage` runs it over all owned
+//! particles; with spheres only the integration pass runs it instead (`step.rs`).
 
 use rayon::prelude::*;
 
-use super::broad::SphereOut;
+use super::broad::{PairList, SphereOut};
 use super::kernel::{
     hooke_history_lanes, rolling_torque, sphere_wall, spring_dashpot, Approach, ApproachLanes,
     HookeHistory, LANES,
 };
+use super::law::Resolved;
 use super::nonsphere;
 use super::particles::SPHERE;
+use super::walls::Plane;
 use super::world::Dem;
 use crate::math::{Real, Vec3};
 use std::time::Instant;
@@ -35,14 +42,20 @@ const PREFETCH: usize = 8;
 const PREFETCH_AHEAD: usize = 4;
 
 impl Dem {
+    /// The pair stage and the gather: every owned particle's force and torque.
     pub(crate) fn compute_forces(&mut self) {
+        self.pair_stage();
+        let t1 = Instant::now();
+        self.gather_stage();
+        self.stats.t_gather += t1.elapsed().as_secs_f64();
+    }
+
+    /// Every listed pair's contact; each owned a's sums where it is a in `f`, `t`.
+    pub(crate) fn pair_stage(&mut self) {
         let t0 = Instant::now();
         self.sphere_pairs();
         self.body_pairs();
-        let t1 = Instant::now();
-        self.gather_stage();
-        self.stats.t_pairs += (t1 - t0).as_secs_f64();
-        self.stats.t_gather += t1.elapsed().as_secs_f64();
+        self.stats.t_pairs += t0.elapsed().as_secs_f64();
     }
 
     /// What a sphere pair reads, packed per particle, for particles `from..` (the
@@ -115,7 +128,7 @@ impl Dem {
                     pairs,
                     a0,
                 };
-                lanes_task(&ctx, shear, out, touched, f, t);
+                lanes_task_best(&ctx, shear, out, touched, f, t);
             });
     }
 
@@ -254,7 +267,10 @@ impl Dem {
         self.list = list;
     }
 
-    fn gather_stage(&mut self) {
+    /// Every owned particle's forces: `gather_stage` when some particle is not a
+    /// sphere, otherwise left to the next integration pass (`step.rs`, which gathers
+    /// each sphere as it kicks it: the same sums, one pass fewer).
+    pub(crate) fn gather_stage(&mut self) {
         let n = self.particles.n_owned;
         let nw = self.walls.len();
         let mut f = std::mem::take(&mut self.particles.f);
@@ -263,10 +279,7 @@ impl Dem {
         let mut vertex_shear = std::mem::take(&mut self.vertex_shear);
         let this = &*self;
         let ps = &this.particles;
-        let list = &this.list;
-        let hot = &this.hot;
-        let g = this.params.gravity;
-        let ns = list.n_sphere as u32;
+        let ctx = this.gather_ctx();
         // With no walls, empty wall-history chunks keep the zip below uniform.
         let stride = nw.max(1);
         let mut none: Vec<Vec3> = Vec::new();
@@ -286,91 +299,169 @@ impl Dem {
                 let o = c * GATHER_CHUNK;
                 for k in 0..fc.len() {
                     let i = o + k;
-                    // The results a few particles ahead, on their way to the cache.
-                    if i + PREFETCH_AHEAD < n {
-                        let j = i + PREFETCH_AHEAD;
-                        let (lo, hi) = (list.inc_start[j] as usize, list.inc_start[j + 1] as usize);
-                        for &e in &list.inc[lo..hi] {
-                            if (e >> 1) < ns {
-                                prefetch(&list.out[(e >> 1) as usize]);
-                            }
-                        }
-                    }
-                    // The sphere pairs where i is a, summed by the pair stage.
-                    let mut fs = fc[k];
-                    let mut tor = tc[k];
-                    let mut ts = [0.0; 3];
-                    let (lo, hi) = (list.inc_start[i] as usize, list.inc_start[i + 1] as usize);
-                    for &e in &list.inc[lo..hi] {
-                        let p = e >> 1;
-                        if p < ns {
-                            // i is b of this sphere pair.
-                            let so = &list.out[p as usize];
-                            sub(&mut fs, so.f);
-                            add(&mut tor, so.tor);
-                        } else {
-                            let bo = &list.body_out[(p - ns) as usize];
-                            if e & 1 == 0 {
-                                add(&mut fs, bo.f);
-                                add(&mut ts, bo.ta);
-                            } else {
-                                sub(&mut fs, bo.f);
-                                add(&mut ts, bo.tb);
-                            }
-                        }
-                    }
-                    let (h, hx) = (&hot[i], &this.hot_x[i]);
-                    let r = hx.r;
-                    if nw > 0 {
-                        let wshear = &mut wc[k * nw..(k + 1) * nw];
-                        if ps.shape[i] == SPHERE {
-                            let mut near = this.wall_near[i];
-                            while near != 0 {
-                                let kw = near.trailing_zeros() as usize;
-                                near &= near - 1;
-                                if kw >= nw {
-                                    break;
-                                }
-                                let (w, s) = (&this.walls[kw], &mut wshear[kw]);
-                                if w.cylinder.is_some() && !w.in_span(hx.x, 0.0) {
-                                    // Past the end of a cylinder's side: no contact.
-                                    if *s != [0.0; 3] {
-                                        *s = [0.0; 3];
-                                    }
-                                    continue;
-                                }
-                                if let Some(c) = sphere_wall(
-                                    &this.wall_law,
-                                    this.dt,
-                                    (hx.x, h.v, h.w),
-                                    (r, h.m),
-                                    w.local(hx.x),
-                                    s,
-                                ) {
-                                    add(&mut fs, c.f);
-                                    add(&mut tor, c.tor);
-                                    let mu_r = this.wall_law.law.rolling;
-                                    if mu_r > 0.0 {
-                                        add(&mut ts, rolling_torque(mu_r, r, c.fn_mag, h.w));
-                                    }
-                                }
-                            }
-                        } else {
+                    let (h, hx) = (&this.hot[i], &this.hot_x[i]);
+                    let wshear = &mut wc[k * nw..(k + 1) * nw];
+                    if ps.shape[i] == SPHERE {
+                        (fc[k], tc[k]) =
+                            ctx.sphere(i, fc[k], tc[k], h, hx, this.wall_near[i], wshear);
+                    } else {
+                        let mut sum = ctx.pairs(i, fc[k], tc[k]);
+                        if nw > 0 {
                             let (wf, wt) = nonsphere::body_walls(this, i, &mut vc[k]);
-                            add(&mut fs, wf);
-                            add(&mut ts, wt);
+                            add(&mut sum.f, wf);
+                            add(&mut sum.ts, wt);
                         }
+                        (fc[k], tc[k]) = ctx.close(sum, h.m, hx.r);
                     }
-                    let m = h.m;
-                    add(&mut fs, [m * g[0], m * g[1], m * g[2]]);
-                    fc[k] = fs;
-                    tc[k] = [ts[0] - r * tor[0], ts[1] - r * tor[1], ts[2] - r * tor[2]];
                 }
             });
         self.particles.f = f;
         self.particles.t = t;
         self.particles.wall_shear = wall_shear;
         self.vertex_shear = vertex_shear;
+    }
+
+    /// What gathering a particle reads besides its own rows (fields, not `&self`,
+    /// so that the integration can hold the particles mutably beside it).
+    pub(crate) fn gather_ctx(&self) -> GatherCtx<'_> {
+        gather_ctx!(self)
+    }
+}
+
+/// `Dem::gather_ctx` by fields.
+macro_rules! gather_ctx {
+    ($dem:expr) => {
+        $crate::dem::forces::GatherCtx {
+            list: &$dem.list,
+            walls: &$dem.walls,
+            wall_law: &$dem.wall_law,
+            dt: $dem.dt,
+            g: $dem.params.gravity,
+            n: $dem.particles.n_owned,
+        }
+    };
+}
+pub(crate) use gather_ctx;
+
+/// What the gather of one owned particle reads besides its own rows: the pair
+/// results, the walls and gravity.
+pub(crate) struct GatherCtx<'a> {
+    pub(crate) list: &'a PairList,
+    pub(crate) walls: &'a [Plane],
+    pub(crate) wall_law: &'a Resolved,
+    pub(crate) dt: Real,
+    pub(crate) g: Vec3,
+    /// owned particles
+    pub(crate) n: usize,
+}
+
+/// A particle's sums on their way: force, the torque kernel of sphere contacts
+/// (torque −r × it) and the torque of everything else.
+pub(crate) struct Sum {
+    f: Vec3,
+    tor: Vec3,
+    ts: Vec3,
+}
+
+impl GatherCtx<'_> {
+    /// The forces on owned sphere `i` from `f`, `t` (the pair stage's sums where i
+    /// is a), its pairs as b, its near walls (`near`, histories `wshear`) and
+    /// gravity, with its packed rows `h`, `hx`: (force, torque).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn sphere(
+        &self,
+        i: usize,
+        f: Vec3,
+        t: Vec3,
+        h: &Hot,
+        hx: &HotX,
+        near: u64,
+        wshear: &mut [Vec3],
+    ) -> (Vec3, Vec3) {
+        let mut sum = self.pairs(i, f, t);
+        let (nw, r) = (self.walls.len(), hx.r);
+        let mut near = near;
+        while near != 0 {
+            let kw = near.trailing_zeros() as usize;
+            near &= near - 1;
+            if kw >= nw {
+                break;
+            }
+            let (w, s) = (&self.walls[kw], &mut wshear[kw]);
+            if w.cylinder.is_some() && !w.in_span(hx.x, 0.0) {
+                // Past the end of a cylinder's side: no contact.
+                if *s != [0.0; 3] {
+                    *s = [0.0; 3];
+                }
+                continue;
+            }
+            let x = (hx.x, h.v, h.w);
+            if let Some(c) = sphere_wall(self.wall_law, self.dt, x, (r, h.m), w.local(hx.x), s) {
+                add(&mut sum.f, c.f);
+                add(&mut sum.tor, c.tor);
+                let mu_r = self.wall_law.law.rolling;
+                if mu_r > 0.0 {
+                    add(&mut sum.ts, rolling_torque(mu_r, r, c.fn_mag, h.w));
+                }
+            }
+        }
+        self.close(sum, h.m, r)
+    }
+
+    /// The pair sums of owned `i`: the pair stage's `f`, `t` (i as a of its sphere
+    /// pairs), then its incidences in order (i as b of sphere pairs; body pairs).
+    /// Prefetches the results of a particle a few ahead.
+    #[inline(always)]
+    pub(crate) fn pairs(&self, i: usize, f: Vec3, t: Vec3) -> Sum {
+        let list = self.list;
+        let ns = list.n_sphere as u32;
+        if i + PREFETCH_AHEAD < self.n {
+            let j = i + PREFETCH_AHEAD;
+            let (lo, hi) = (list.inc_start[j] as usize, list.inc_start[j + 1] as usize);
+            for &e in &list.inc[lo..hi] {
+                if (e >> 1) < ns {
+                    prefetch(&list.out[(e >> 1) as usize]);
+                }
+            }
+        }
+        let mut sum = Sum {
+            f,
+            tor: t,
+            ts: [0.0; 3],
+        };
+        let (lo, hi) = (list.inc_start[i] as usize, list.inc_start[i + 1] as usize);
+        for &e in &list.inc[lo..hi] {
+            let p = e >> 1;
+            if p < ns {
+                // i is b of this sphere pair.
+                let so = &list.out[p as usize];
+                sub(&mut sum.f, so.f);
+                add(&mut sum.tor, so.tor);
+            } else {
+                let bo = &list.body_out[(p - ns) as usize];
+                if e & 1 == 0 {
+                    add(&mut sum.f, bo.f);
+                    add(&mut sum.ts, bo.ta);
+                } else {
+                    sub(&mut sum.f, bo.f);
+                    add(&mut sum.ts, bo.tb);
+                }
+            }
+        }
+        sum
+    }
+
+    /// Gravity on mass `m` and the torque of a body of radius `r`: (force, torque).
+    #[inline(always)]
+    pub(crate) fn close(&self, mut sum: Sum, m: Real, r: Real) -> (Vec3, Vec3) {
+        let g = self.g;
+        add(&mut sum.f, [m * g[0], m * g[1], m * g[2]]);
+        let (ts, tor) = (sum.ts, sum.tor);
+        (
+            sum.f,
+            [ts[0] - r * tor[0], ts[1] - r * tor[1], ts[2] - r * tor[2]],
+        )
     }
 }
 
@@ -430,7 +521,43 @@ fn split_tasks<'a>(
     tasks
 }
 
+/// `lanes_task` compiled for the widest vectors this CPU has: with AVX2 one
+/// instruction carries all `LANES` f64 of a group (SSE2, the x86-64 baseline,
+/// carries two). Chosen at run time, so the binary runs on any x86-64. The same
+/// operations in the same order (no fused multiply–add is enabled), so the same
+/// bits on every path.
+fn lanes_task_best(
+    ctx: &LaneCtx,
+    shear: &mut [Vec3],
+    out: &mut [SphereOut],
+    touched: &mut [u8],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (just detected), all `lanes_task_avx2` needs.
+        return unsafe { lanes_task_avx2(ctx, shear, out, touched, f, t) };
+    }
+    lanes_task(ctx, shear, out, touched, f, t)
+}
+
+/// `lanes_task` with AVX2 code generation (see `lanes_task_best`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lanes_task_avx2(
+    ctx: &LaneCtx,
+    shear: &mut [Vec3],
+    out: &mut [SphereOut],
+    touched: &mut [u8],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+) {
+    lanes_task(ctx, shear, out, touched, f, t)
+}
+
 /// One task of `sphere_pairs_lanes`: the pairs of one chunk of particles a.
+#[inline(always)]
 fn lanes_task(
     ctx: &LaneCtx,
     shear: &mut [Vec3],

@@ -6,6 +6,11 @@
 //! 4. `pairs` and `gather`: forces and torques,
 //! 5. `kick` ½ dt.
 //!
+//! With spheres only, the gather of step n (`forces::GatherCtx::sphere`) runs in the
+//! pass that closes step n and opens step n + 1, chunk by chunk: a chunk's gather,
+//! then its kicks and drift, while its rows are in cache (one pass over the
+//! particles fewer; the same sums in the same order, so the same bits).
+//!
 //! Within `run`, the closing kick of one step and the opening kick of the next are
 //! one pass over the particles (the same operations in the same order as two
 //! passes: the same bits); the last closing kick ends the run.
@@ -17,7 +22,7 @@
 
 use rayon::prelude::*;
 
-use super::forces::{Hot, HotX};
+use super::forces::{gather_ctx, Hot, HotX};
 use super::particles::{rotate, rotate_inv, turn, SPHERE};
 use super::world::Dem;
 use crate::math::{Real, Vec3};
@@ -42,12 +47,23 @@ impl Dem {
                 self.step_open(comm, k > 0);
             }
             let t = Instant::now();
-            self.kick();
+            if self.fused() {
+                self.gather_kick();
+            } else {
+                self.kick();
+            }
             self.stats.t_integrate += t.elapsed().as_secs_f64();
         })
     }
 
-    /// A step without its closing kick; `close` applies the previous step's first.
+    /// Whether the gather rides on the integration pass: every grain is a sphere
+    /// (a body's wall contacts read the whole `Dem`).
+    fn fused(&self) -> bool {
+        self.shapes.len() == 1
+    }
+
+    /// A step without its closing kick; `close` applies the previous step's first
+    /// (and, when `fused`, the previous step's gather before it).
     fn step_open(&mut self, comm: &Comm, close: bool) {
         if !self.started {
             self.pack_hot(0);
@@ -55,7 +71,7 @@ impl Dem {
             self.started = true;
         }
         let t0 = Instant::now();
-        let local_moved = self.kick_drift_predict(close);
+        let local_moved = self.kick_drift_predict(close, close && self.fused());
         self.stats.t_integrate += t0.elapsed().as_secs_f64();
 
         let t1 = Instant::now();
@@ -69,7 +85,11 @@ impl Dem {
         } else {
             self.pack_hot(self.particles.n_owned);
         }
-        self.compute_forces();
+        if self.fused() {
+            self.pair_stage();
+        } else {
+            self.compute_forces();
+        }
         self.stats.steps += 1;
         self.stats.time += self.dt;
     }
@@ -104,73 +124,154 @@ impl Dem {
     /// Returns the largest displacement² of an owned particle since the last rebuild
     /// (a maximum: exact in any order). With `close`, the previous step's closing
     /// kick comes first, in the same pass. Writes the owned `hot` records.
-    fn kick_drift_predict(&mut self, close: bool) -> Real {
+    fn kick_drift_predict(&mut self, close: bool, gather: bool) -> Real {
         let dt = self.dt;
         let h = 0.5 * dt;
+        let ctx = gather_ctx!(self);
         let ps = &mut self.particles;
         let n = ps.n_owned;
-        let (f, t, m, inertia, shape) = (&ps.f, &ps.t, &ps.mass, &ps.inertia, &ps.shape);
-        let x_ref = &self.x_ref;
+        let (m, inertia, shape) = (&ps.mass, &ps.inertia, &ps.shape);
+        let (x_ref, near) = (&self.x_ref, &self.wall_near);
         let radius = &ps.radius;
+        let nw = self.walls.len();
+        let mut none: Vec<Vec3> = Vec::new();
+        let wall_shear: &mut [Vec3] = if nw == 0 {
+            none.resize(n, [0.0; 3]);
+            &mut none
+        } else {
+            &mut ps.wall_shear[..n * nw]
+        };
+        // One particle's kicks, drift and prediction with its (gathered) f and t.
+        let one = |i: usize,
+                   (v, w, x, q): (&mut Vec3, &mut Vec3, &mut Vec3, &mut [Real; 4]),
+                   (vp, wp, hot, hot_x): (&mut Vec3, &mut Vec3, &mut Hot, &mut HotX),
+                   f: &Vec3,
+                   t: &Vec3| {
+            if close {
+                close_kick(h, *f, *t, m[i], inertia[i], shape[i], *q, v, w);
+            }
+            let a = h / m[i];
+            let mut d2 = 0.0;
+            for k in 0..3 {
+                v[k] += a * f[k];
+                x[k] += dt * v[k];
+                vp[k] = v[k] + a * f[k];
+                let d = x[k] - x_ref[i][k];
+                d2 += d * d;
+            }
+            if shape[i] == SPHERE {
+                let b = h / inertia[i][0];
+                for k in 0..3 {
+                    w[k] += b * t[k];
+                    wp[k] = w[k] + b * t[k];
+                }
+            } else {
+                let mut l = angular_momentum(*q, inertia[i], *w);
+                for k in 0..3 {
+                    l[k] += h * t[k];
+                }
+                let w0 = angular_velocity(*q, inertia[i], l);
+                let half = turn(*q, [0.5 * dt * w0[0], 0.5 * dt * w0[1], 0.5 * dt * w0[2]]);
+                let wm = angular_velocity(half, inertia[i], l);
+                *q = turn(*q, [dt * wm[0], dt * wm[1], dt * wm[2]]);
+                *w = angular_velocity(*q, inertia[i], l);
+                for k in 0..3 {
+                    l[k] += h * t[k];
+                }
+                *wp = angular_velocity(*q, inertia[i], l);
+            }
+            *hot_x = HotX {
+                x: *x,
+                r: radius[i],
+            };
+            *hot = Hot {
+                v: *vp,
+                m: m[i],
+                w: *wp,
+            };
+            d2
+        };
+        let c = KICK_CHUNK;
+        let moved = ps.v[..n]
+            .par_chunks_mut(c)
+            .zip(ps.w[..n].par_chunks_mut(c))
+            .zip(ps.x[..n].par_chunks_mut(c))
+            .zip(ps.q[..n].par_chunks_mut(c))
+            .zip(
+                ps.vp[..n]
+                    .par_chunks_mut(c)
+                    .zip(ps.wp[..n].par_chunks_mut(c)),
+            )
+            .zip(
+                self.hot[..n]
+                    .par_chunks_mut(c)
+                    .zip(self.hot_x[..n].par_chunks_mut(c)),
+            )
+            .zip(
+                ps.f[..n]
+                    .par_chunks_mut(c)
+                    .zip(ps.t[..n].par_chunks_mut(c))
+                    .zip(wall_shear.par_chunks_mut(c * nw.max(1))),
+            )
+            .enumerate()
+            .map(
+                |(ci, ((((((v, w), x), q), (vp, wp)), (hot, hot_x)), ((f, t), wshear)))| {
+                    let o = ci * c;
+                    if gather {
+                        // The chunk's gather, then its integration (two tight loops).
+                        for k in 0..f.len() {
+                            let ws = &mut wshear[k * nw..(k + 1) * nw];
+                            let i = o + k;
+                            (f[k], t[k]) =
+                                ctx.sphere(i, f[k], t[k], &hot[k], &hot_x[k], near[i], ws);
+                        }
+                    }
+                    let mut d2 = 0.0;
+                    for k in 0..v.len() {
+                        let d = one(
+                            o + k,
+                            (&mut v[k], &mut w[k], &mut x[k], &mut q[k]),
+                            (&mut vp[k], &mut wp[k], &mut hot[k], &mut hot_x[k]),
+                            &f[k],
+                            &t[k],
+                        );
+                        d2 = Real::max(d2, d);
+                    }
+                    d2
+                },
+            )
+            .reduce(|| 0.0, Real::max);
+        moved
+    }
+
+    /// The last step's gather and closing ½ dt kick, in one pass (all spheres).
+    fn gather_kick(&mut self) {
+        let h = 0.5 * self.dt;
+        let ctx = gather_ctx!(self);
+        let ps = &mut self.particles;
+        let n = ps.n_owned;
+        let (m, inertia, q) = (&ps.mass, &ps.inertia, &ps.q);
+        let (hot, hot_x, near) = (&self.hot, &self.hot_x, &self.wall_near);
+        let nw = self.walls.len();
+        let mut none: Vec<Vec3> = Vec::new();
+        let wall_shear: &mut [Vec3] = if nw == 0 {
+            none.resize(n, [0.0; 3]);
+            &mut none
+        } else {
+            &mut ps.wall_shear[..n * nw]
+        };
         ps.v[..n]
             .par_iter_mut()
             .zip(ps.w[..n].par_iter_mut())
-            .zip(ps.x[..n].par_iter_mut())
-            .zip(ps.q[..n].par_iter_mut())
-            .zip(ps.vp[..n].par_iter_mut().zip(ps.wp[..n].par_iter_mut()))
-            .zip(
-                self.hot[..n]
-                    .par_iter_mut()
-                    .zip(self.hot_x[..n].par_iter_mut()),
-            )
+            .zip(ps.f[..n].par_iter_mut().zip(ps.t[..n].par_iter_mut()))
+            .zip(wall_shear.par_chunks_mut(nw.max(1)))
             .enumerate()
             .with_min_len(KICK_CHUNK)
-            .map(|(i, (((((v, w), x), q), (vp, wp)), (hot, hot_x)))| {
-                if close {
-                    close_kick(h, f[i], t[i], m[i], inertia[i], shape[i], *q, v, w);
-                }
-                let a = h / m[i];
-                let mut d2 = 0.0;
-                for k in 0..3 {
-                    v[k] += a * f[i][k];
-                    x[k] += dt * v[k];
-                    vp[k] = v[k] + a * f[i][k];
-                    let d = x[k] - x_ref[i][k];
-                    d2 += d * d;
-                }
-                if shape[i] == SPHERE {
-                    let b = h / inertia[i][0];
-                    for k in 0..3 {
-                        w[k] += b * t[i][k];
-                        wp[k] = w[k] + b * t[i][k];
-                    }
-                } else {
-                    let mut l = angular_momentum(*q, inertia[i], *w);
-                    for k in 0..3 {
-                        l[k] += h * t[i][k];
-                    }
-                    let w0 = angular_velocity(*q, inertia[i], l);
-                    let half = turn(*q, [0.5 * dt * w0[0], 0.5 * dt * w0[1], 0.5 * dt * w0[2]]);
-                    let wm = angular_velocity(half, inertia[i], l);
-                    *q = turn(*q, [dt * wm[0], dt * wm[1], dt * wm[2]]);
-                    *w = angular_velocity(*q, inertia[i], l);
-                    for k in 0..3 {
-                        l[k] += h * t[i][k];
-                    }
-                    *wp = angular_velocity(*q, inertia[i], l);
-                }
-                *hot_x = HotX {
-                    x: *x,
-                    r: radius[i],
-                };
-                *hot = Hot {
-                    v: *vp,
-                    m: m[i],
-                    w: *wp,
-                };
-                d2
-            })
-            .reduce(|| 0.0, Real::max)
+            .for_each(|(i, (((v, w), (f, t)), wshear))| {
+                let ws = &mut wshear[..nw];
+                (*f, *t) = ctx.sphere(i, *f, *t, &hot[i], &hot_x[i], near[i], ws);
+                close_kick(h, *f, *t, m[i], inertia[i], SPHERE, q[i], v, w)
+            });
     }
 
     /// The closing ½ dt kick with the new forces.

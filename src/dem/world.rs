@@ -58,10 +58,13 @@ pub struct Stats {
     pub steps: u64,
     pub rebuilds: u64,
     pub time: Real,
+    /// kicks, drift and prediction; with spheres only, the gather too (it rides on
+    /// the integration pass, `step.rs`)
     pub t_integrate: f64,
     pub t_exchange: f64,
     pub t_rebuild: f64,
     pub t_pairs: f64,
+    /// the separate gather pass (zero with spheres only)
     pub t_gather: f64,
 }
 
