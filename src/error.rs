@@ -22,6 +22,8 @@ pub enum Error {
     },
     #[error(transparent)]
     Flow(#[from] crate::flow::FlowError),
+    #[error(transparent)]
+    Dlmfd(#[from] crate::dlmfd::DlmfdError),
     /// A run of steps that stopped on a failed step, with its last good checkpoint.
     #[error(transparent)]
     Stopped(#[from] crate::flow::checkpoint::RunError),

@@ -40,6 +40,15 @@ pub fn parse(text: &str, file_name: &str) -> Result<Case, CaseError> {
     if case.dem.is_some() && !index.contains("run.steps") {
         case.run.steps = super::validate::MAX_STEPS;
     }
+    // A DLM/FD case runs to flow.end_time, its viscous step within the stage's bound.
+    if case.dlmfd.is_some() {
+        if !index.contains("run.steps") {
+            case.run.steps = super::validate::MAX_STEPS;
+        }
+        if let (Some(f), false) = (case.flow.as_mut(), index.contains("flow.viscous_limit")) {
+            f.viscous_limit = crate::dlmfd::coupling::VISCOUS_STAGE_LIMIT;
+        }
+    }
     validate(&case, &index, file_name)?;
     Ok(case)
 }

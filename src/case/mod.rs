@@ -14,6 +14,8 @@
 
 mod dem;
 mod dem_check;
+mod dlmfd;
+mod dlmfd_check;
 mod error;
 mod flow;
 pub mod keys;
@@ -28,6 +30,10 @@ mod tests;
 pub use dem::{
     ContactSpec, DemSpec, GrainShape, InsertSpec, Model, Orientation, Placement,
     RadiusDistribution, WallKind, WallSpec,
+};
+pub use dlmfd::{
+    DlmfdSpec, MotionSpec, ParticleShape, ParticleSpec, RefineSurfaceSpec, UzawaSpec,
+    WallContactSpec,
 };
 pub use error::CaseError;
 pub use flow::{FlowAdaptSpec, FlowSpec, Initial, SidesSpec, SIDE_KEYS};

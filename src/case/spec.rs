@@ -34,6 +34,9 @@ pub struct Case {
     /// `[dem]`: present in a discrete-element case (no `[flow]`, no `[poisson]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dem: Option<super::dem::DemSpec>,
+    /// `[dlmfd]`: resolved particles in a flow case (needs `[flow]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dlmfd: Option<super::dlmfd::DlmfdSpec>,
 }
 
 /// `[domain]`: a brick of root cubes.

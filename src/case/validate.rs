@@ -33,10 +33,31 @@ pub(crate) fn validate(case: &Case, index: &SpanIndex, file: &str) -> Result<(),
         });
     }
     mesh(&c, &case.mesh)?;
-    match (&case.dem, &case.flow) {
-        (Some(d), _) => super::dem_check::dem(&c, d, case)?,
-        (None, Some(f)) => flow(&c, f, case)?,
-        (None, None) => poisson(&c, &case.poisson, &case.domain)?,
+    match (&case.dem, &case.flow, &case.dlmfd) {
+        (Some(_), _, Some(_)) => {
+            return Err(c.error(
+                c.index.line_of("dlmfd"),
+                "dlmfd",
+                "(set)",
+                "a DEM case has no [dlmfd] table".into(),
+            ))
+        }
+        (Some(d), _, None) => super::dem_check::dem(&c, d, case)?,
+        (None, Some(f), dl) => {
+            flow(&c, f, case)?;
+            if let Some(d) = dl {
+                super::dlmfd_check::dlmfd(&c, d, case)?;
+            }
+        }
+        (None, None, Some(_)) => {
+            return Err(CaseError::MissingKey {
+                file: file.to_string(),
+                line: c.index.line_of("dlmfd"),
+                key: "flow".into(),
+                allowed: "required in a DLM/FD case: a [flow] table (the fluid)".into(),
+            })
+        }
+        (None, None, None) => poisson(&c, &case.poisson, &case.domain)?,
     }
     run(&c, &case.run)?;
     output(&c, &case.output)?;

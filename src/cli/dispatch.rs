@@ -31,6 +31,9 @@ pub fn run_case(comm: &Comm, case: &Case, req: RunRequest) -> anyhow::Result<Rep
     if case.dem.is_some() {
         return Report::of(&octograin::run::dem::run_dem(comm, case, &opts)?);
     }
+    if case.dlmfd.is_some() {
+        return Report::of(&octograin::run::dlmfd::run_dlmfd(comm, case, &opts)?);
+    }
     if case.flow.is_some() {
         return Report::of(&octograin::run::flow::run_flow(comm, case, &opts)?);
     }

@@ -14,21 +14,31 @@
 //! `level − 2`. The run stops when U has changed by less than `steady`
 //! (relative) over 0.01 time units (the slowest viscous mode of the cell decays
 //! as e^{−4π²νt/L²}, 0.025 time units).
+//!
+//! The setup is the case file `cases/dlmfd_cubic_array.toml` (c = 0.064 at level
+//! 5, built in with `include_str!`) with the surface level set (`mesh.level` two
+//! below it, `flow.fixed_dt` = 0.5 h²/ν following it) and the sphere resized to
+//! the asked c; ν, f, L and the rest are the file's.
 
-use super::points::partition_weight;
-use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
-use crate::flow::{Boundaries, Flow, FlowParams};
+use super::setup::{from_text, Setup};
+use super::DlmfdError;
+use crate::flow::Flow;
 use crate::math::Real;
-use crate::octree::Domain;
-use crate::parallel::{reduce, Comm, Partition};
+use crate::parallel::{reduce, Comm};
 use std::f64::consts::PI;
 use std::time::Instant;
 
 /// Zick & Homsy 1982, Table 2: (c, K).
 pub const ZICK_HOMSY: [(Real, Real); 3] = [(0.027, 2.008), (0.064, 2.810), (0.125, 4.292)];
 
+/// The case file: (file name, text).
+pub const CASE_FILE: (&str, &str) = (
+    "cases/dlmfd_cubic_array.toml",
+    include_str!("../../cases/dlmfd_cubic_array.toml"),
+);
+
 /// One cubic-array run.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone)]
 pub struct CubicRun {
     pub c: Real,
     /// level of the surface shell (h = L / 2^level)
@@ -36,24 +46,63 @@ pub struct CubicRun {
     pub dt: Real,
     pub t_end: Real,
     pub steady: Real,
-    pub dlmfd: DlmfdParams,
+    /// the case file's setup at `level`, the sphere of fraction `c`
+    pub setup: Setup,
 }
 
 impl CubicRun {
-    pub fn new(c: Real, level: u8) -> CubicRun {
+    pub fn new(c: Real, level: u8) -> Result<CubicRun, DlmfdError> {
+        if !(c > 0.0 && c < PI / 6.0) {
+            return Err(DlmfdError::Param {
+                what: "solid fraction of the cubic array",
+                value: c,
+                allowed: "(0, π/6) (π/6: touching spheres)",
+            });
+        }
+        if !(3..=8).contains(&level) {
+            return Err(DlmfdError::Param {
+                what: "surface level of the cubic array",
+                value: level as Real,
+                allowed: "3..=8",
+            });
+        }
         // ν Δt/h² at the bound of the viscous-stage forcing (ν = 1, h = 2^−level)
-        CubicRun {
+        let dt = super::coupling::VISCOUS_STAGE_LIMIT * 0.25f64.powi(level as i32);
+        let a = (3.0 * c / (4.0 * PI)).cbrt();
+        let (file, text) = CASE_FILE;
+        let mut file_d = 0.0;
+        let setup = from_text(text, file, |case| {
+            case.mesh.level = level - 2;
+            case.mesh.max_level = level;
+            if let Some(f) = case.flow.as_mut() {
+                f.fixed_dt = dt;
+            }
+            if let Some(p) = case.dlmfd.as_mut().and_then(|d| d.particles.first_mut()) {
+                file_d = p.diameter.unwrap_or(0.0);
+                p.diameter = Some(2.0 * a);
+            }
+        })?;
+        // the file's sphere is the table's c = 0.064 in a unit cell, ν = 1
+        let file_c = PI / 6.0 * file_d.powi(3) / setup.domain.volume();
+        if setup.particles.len() != 1 || (file_c - 0.064).abs() > 1e-12 || setup.flow.nu != 1.0 {
+            return Err(DlmfdError::Param {
+                what: "solid fraction of the cubic-array case file (one sphere, nu = 1)",
+                value: file_c,
+                allowed: "0.064 (Zick & Homsy's second entry)",
+            });
+        }
+        Ok(CubicRun {
             c,
             level,
-            dt: super::coupling::VISCOUS_STAGE_LIMIT * 0.25f64.powi(level as i32),
-            t_end: 1.0,
+            dt,
+            t_end: setup.end_time,
             steady: 1e-5,
-            dlmfd: DlmfdParams::default(),
-        }
+            setup,
+        })
     }
 
     pub fn radius(&self) -> Real {
-        (3.0 * self.c / (4.0 * PI)).cbrt()
+        self.setup.particles[0].radius
     }
 }
 
@@ -74,48 +123,12 @@ pub struct CubicResult {
 }
 
 pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
-    if !(case.c > 0.0 && case.c < PI / 6.0) {
-        return Err(DlmfdError::Param {
-            what: "solid fraction of the cubic array",
-            value: case.c,
-            allowed: "(0, π/6) (π/6: touching spheres)",
-        });
-    }
-    if !(3..=8).contains(&case.level) {
-        return Err(DlmfdError::Param {
-            what: "surface level of the cubic array",
-            value: case.level as Real,
-            allowed: "3..=8",
-        });
-    }
     let t0 = Instant::now();
-    let (nu, f) = (1.0, 0.1);
+    let s = &case.setup;
+    let (nu, f) = (s.flow.nu, s.flow.body_force[0]);
     let a = case.radius();
-    let domain = Domain::new([1, 1, 1], [0.0; 3], 1.0, [true; 3])?;
-    let particles = vec![Particle::sphere(2.0 * a, 1.0, [0.5; 3], Motion::Fixed)];
-    super::coupling::check_particles(&domain, &particles)?;
-    let refine = SurfaceRefine {
-        max_level: case.level,
-        min_level: case.level - 2,
-        shell: 3.0,
-        grading: 4.0,
-    };
-    let tree = refine.initial_tree(&domain, &particles);
-    let alpha = case.dlmfd.alpha;
-    let part = Partition::by_weight(&tree, comm.size(), |i| {
-        partition_weight(&domain, &particles, alpha, tree.key(i))
-    });
-    let bc = Boundaries::walls(&domain);
-    let params = FlowParams {
-        nu,
-        fixed_dt: Some(case.dt),
-        body_force: [f, 0.0, 0.0],
-        tolerance: 1e-8,
-        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
-        ..FlowParams::default()
-    };
-    let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;
-    let mut dl = Dlmfd::new(comm, &flow, particles, case.dlmfd.clone())?;
+    let domain = &s.domain;
+    let (mut flow, mut dl) = s.start(comm)?;
     let superficial = |flow: &Flow| {
         let m = &flow.mesh;
         reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i])

@@ -71,6 +71,9 @@ pub enum DlmfdError {
     },
     #[error("writing {path}: {message}")]
     Output { path: String, message: String },
+    /// A case file (or a validation's edit of one) that cannot be run.
+    #[error(transparent)]
+    Case(#[from] crate::case::CaseError),
     #[error(transparent)]
     Flow(#[from] crate::flow::FlowError),
     #[error(transparent)]

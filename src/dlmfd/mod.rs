@@ -70,6 +70,7 @@ pub mod particle;
 pub mod points;
 pub mod refine;
 pub mod settling;
+pub mod setup;
 pub mod sphere;
 pub mod stencil;
 pub mod uzawa;

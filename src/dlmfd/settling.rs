@@ -14,13 +14,17 @@
 //! 1999's safety zone). The contact parameters are ours, not ten Cate's (their
 //! lattice-Boltzmann runs used a lubrication model): u_max is reached ~6 d above
 //! the floor, before any contact.
+//!
+//! The setup is the case file `cases/dlmfd_ten_cate_eN.toml` (built in with
+//! `include_str!`) with `mesh.max_level` set to the asked surface level; the run
+//! checks that the file still describes ten Cate's experiment (ρ_f, μ_f, d, ρ_p
+//! of the table below) before it starts.
 
-use super::points::partition_weight;
-use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine, WallContact};
-use crate::flow::{AdaptParams, Boundaries, Flow, FlowParams, Wall};
+use super::setup::{from_text, Setup};
+use super::DlmfdError;
+use crate::flow::Wall;
 use crate::math::Real;
-use crate::octree::Domain;
-use crate::parallel::{Comm, Partition};
+use crate::parallel::Comm;
 use std::time::Instant;
 
 /// One of ten Cate's experiments: (name, ρ_f kg/m³, μ_f Pa s, u_max m/s), §2's table.
@@ -36,54 +40,86 @@ pub const RHO_P: Real = 1120.0;
 pub const G: Real = 9.81;
 /// release height of the centre above the floor (m)
 pub const Z0: Real = 0.1275;
-const ROOT: Real = 0.02;
-const ROOTS: [u32; 3] = [5, 5, 8];
+
+/// The case files of E1..E4: (file name, text).
+pub const CASE_FILES: [(&str, &str); 4] = [
+    (
+        "cases/dlmfd_ten_cate_e1.toml",
+        include_str!("../../cases/dlmfd_ten_cate_e1.toml"),
+    ),
+    (
+        "cases/dlmfd_ten_cate_e2.toml",
+        include_str!("../../cases/dlmfd_ten_cate_e2.toml"),
+    ),
+    (
+        "cases/dlmfd_ten_cate_e3.toml",
+        include_str!("../../cases/dlmfd_ten_cate_e3.toml"),
+    ),
+    (
+        "cases/dlmfd_ten_cate_e4.toml",
+        include_str!("../../cases/dlmfd_ten_cate_e4.toml"),
+    ),
+];
 
 /// One settling run.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone)]
 pub struct SettlingRun {
     /// index into `TEN_CATE`
     pub case: usize,
     /// level of the surface shell (h = 20 mm / 2^level)
     pub level: u8,
-    pub min_level: u8,
+    /// the case file's setup at `level`
+    pub setup: Setup,
     pub t_end: Real,
-    pub adapt_every: u64,
-    /// wavelet tolerance on the velocity, relative to the gravitational scale
-    pub wavelet: Real,
-    pub cfl: Real,
-    pub dlmfd: DlmfdParams,
     /// stop once the sphere rests on the floor (speed below 1 % of its peak)
     pub stop_at_rest: bool,
 }
 
 impl SettlingRun {
-    pub fn new(case: usize, level: u8) -> SettlingRun {
-        let mut dlmfd = DlmfdParams {
-            rho_f: TEN_CATE[case.min(3)].1,
-            gravity: [0.0, 0.0, -G],
-            ..DlmfdParams::default()
-        };
-        dlmfd.contact = WallContact {
-            contact_time: 0.02,
-            restitution: 0.5,
-            range_cells: 1.0,
-        };
-        SettlingRun {
+    pub fn new(case: usize, level: u8) -> Result<SettlingRun, DlmfdError> {
+        if case >= TEN_CATE.len() {
+            return Err(DlmfdError::Param {
+                what: "ten Cate case index",
+                value: case as Real,
+                allowed: "0..=3 (E1..E4)",
+            });
+        }
+        let (file, text) = CASE_FILES[case];
+        let setup = from_text(text, file, |c| c.mesh.max_level = level)?;
+        if !(setup.refine.min_level <= level && level <= 8) {
+            return Err(DlmfdError::Param {
+                what: "surface level",
+                value: level as Real,
+                allowed: "min_level..=8",
+            });
+        }
+        // the file and the table must describe the same experiment
+        let (_, rho_f, mu_f, _) = TEN_CATE[case];
+        let same = |a: Real, b: Real| (a - b).abs() <= 1e-12 * b.abs();
+        let p = setup.particles.first();
+        let ok = setup.particles.len() == 1
+            && same(setup.params.rho_f, rho_f)
+            && same(setup.flow.nu, mu_f / rho_f)
+            && p.is_some_and(|p| same(2.0 * p.radius, D) && same(p.density, RHO_P))
+            && same(-setup.params.gravity[2], G);
+        if !ok {
+            return Err(DlmfdError::Param {
+                what: "the ten Cate case file's rho_f, nu, d, rho_p or g (case index)",
+                value: case as Real,
+                allowed: "those of ten Cate's table (settling::TEN_CATE, VALIDATION.md §2)",
+            });
+        }
+        Ok(SettlingRun {
             case,
             level,
-            min_level: 1,
-            t_end: 6.0,
-            adapt_every: 2,
-            wavelet: 0.01,
-            cfl: 0.5,
-            dlmfd,
+            t_end: setup.end_time,
+            setup,
             stop_at_rest: true,
-        }
+        })
     }
 
     pub fn cells_per_d(&self) -> Real {
-        D / (ROOT / (1u32 << self.level) as Real)
+        D / self.setup.surface_h()
     }
 }
 
@@ -109,71 +145,21 @@ pub struct SettlingResult {
     pub history: Vec<(Real, Real, Real)>,
 }
 
-/// Gravitational velocity scale √((ρ_p/ρ_f − 1) g d).
-fn u_scale(rho_f: Real) -> Real {
-    ((RHO_P / rho_f - 1.0) * G * D).sqrt()
-}
-
 pub fn run(comm: &Comm, case: &SettlingRun) -> Result<SettlingResult, DlmfdError> {
-    if case.case >= TEN_CATE.len() {
-        return Err(DlmfdError::Param {
-            what: "ten Cate case index",
-            value: case.case as Real,
-            allowed: "0..=3 (E1..E4)",
-        });
-    }
-    let (_, rho_f, mu_f, reference) = TEN_CATE[case.case];
+    let reference = TEN_CATE[case.case].3;
     let t0 = Instant::now();
-    let domain = Domain::new(ROOTS, [0.0; 3], ROOT, [false; 3])?;
-    let lengths = domain.lengths();
-    let centre = [0.5 * lengths[0], 0.5 * lengths[1], Z0];
-    let particles = vec![Particle::sphere(D, RHO_P, centre, Motion::Free)];
-    super::coupling::check_particles(&domain, &particles)?;
-    let refine = SurfaceRefine {
-        max_level: case.level,
-        min_level: case.min_level,
-        shell: 3.0,
-        grading: 4.0,
-    };
-    if !(case.min_level <= case.level && case.level <= 8) {
-        return Err(DlmfdError::Param {
-            what: "surface level",
-            value: case.level as Real,
-            allowed: "min_level..=8",
-        });
-    }
-    let tree = refine.initial_tree(&domain, &particles);
-    let alpha = case.dlmfd.alpha;
-    let part = Partition::by_weight(&tree, comm.size(), |i| {
-        partition_weight(&domain, &particles, alpha, tree.key(i))
-    });
-    let bc = Boundaries::walls(&domain);
-    debug_assert!(bc.sides.iter().all(|w| matches!(w, Wall::NoSlip { .. })));
-    let us = u_scale(rho_f);
-    let h = ROOT / (1u32 << case.level) as Real;
-    let params = FlowParams {
-        nu: mu_f / rho_f,
-        cfl: case.cfl,
-        // the first steps, from rest: no faster than the gravitational scale allows
-        dt_max: case.cfl * h / us,
-        tolerance: 1e-6,
-        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
-        ..FlowParams::default()
-    };
-    let mut flow = Flow::new(comm, tree, part, bc, params, |_| [0.0; 3])?;
-    let mut dl = Dlmfd::new(comm, &flow, particles, case.dlmfd.clone())?;
-    let adapt = AdaptParams {
-        tolerance: case.wavelet * us,
-        min_level: case.min_level,
-        max_level: refine.max_level,
-    };
+    let s = &case.setup;
+    debug_assert!(s.bc.sides.iter().all(|w| matches!(w, Wall::NoSlip { .. })));
+    let h = s.surface_h();
+    let (refine, adapt) = (&s.refine, &s.adapt);
+    let (mut flow, mut dl) = s.start(comm)?;
     let mut history = Vec::new();
     let (mut cell_steps, mut cells_max, mut ranks_holding) = (0.0, flow.tree.len(), 0);
     let mut step_wall = 0.0;
     let (mut u_max, mut t_u_max) = (0.0, 0.0);
     loop {
-        if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
-            dl.adapt(comm, &mut flow, &adapt, &refine)?;
+        if s.adapt_every > 0 && dl.steps > 0 && dl.steps % s.adapt_every == 0 {
+            dl.adapt(comm, &mut flow, adapt, refine)?;
         }
         let ts = Instant::now();
         let st = dl.step(comm, &mut flow)?;

@@ -18,13 +18,18 @@
 //! criterion, adapted every few steps. The run stops when C_D has changed by less
 //! than `steady` (relative) over one time unit D/U, or at `t_end`; for unsteady
 //! flow (Re 300) C_D is the mean over the last `average` time units.
+//!
+//! The setup is the case file `cases/dlmfd_sphere_reRE.toml` (wide box, built in
+//! with `include_str!`), with `dlmfd.refine.cells_per_diameter` set to the asked
+//! resolution and, for `Gerris`, the deck's roots, origin and sphere centre; Re
+//! values without a file of their own (the drag curve's 10, 50, 200) take the
+//! Re 20 file with ν = U D / Re. `t_end` is the file's `flow.end_time`.
 
-use super::points::partition_weight;
-use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
-use crate::flow::{AdaptParams, Boundaries, Flow, FlowParams, Wall};
+use super::setup::{from_text, Setup};
+use super::DlmfdError;
+use crate::flow::Wall;
 use crate::math::Real;
-use crate::octree::Domain;
-use crate::parallel::{Comm, Partition};
+use crate::parallel::Comm;
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -59,43 +64,107 @@ impl SphereBox {
     }
 }
 
+/// The case files of the fixed sphere: (Re, file name, text).
+pub const CASE_FILES: [(Real, &str, &str); 5] = [
+    (
+        20.0,
+        "cases/dlmfd_sphere_re20.toml",
+        include_str!("../../cases/dlmfd_sphere_re20.toml"),
+    ),
+    (
+        100.0,
+        "cases/dlmfd_sphere_re100.toml",
+        include_str!("../../cases/dlmfd_sphere_re100.toml"),
+    ),
+    (
+        300.0,
+        "cases/dlmfd_sphere_re300.toml",
+        include_str!("../../cases/dlmfd_sphere_re300.toml"),
+    ),
+    (
+        500.0,
+        "cases/dlmfd_sphere_re500.toml",
+        include_str!("../../cases/dlmfd_sphere_re500.toml"),
+    ),
+    (
+        1000.0,
+        "cases/dlmfd_sphere_re1000.toml",
+        include_str!("../../cases/dlmfd_sphere_re1000.toml"),
+    ),
+];
+
 /// One fixed-sphere run.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone)]
 pub struct SphereRun {
+    /// the case file's setup, at the asked resolution and box
+    pub setup: Setup,
     pub domain: SphereBox,
     pub re: Real,
     pub cells_per_d: u32,
-    /// lowest level (3: h = D on the Gerris domain)
-    pub min_level: u8,
+    /// the stream U and the sphere diameter D of the setup
+    pub u: Real,
+    pub d: Real,
     pub t_end: Real,
     /// stop once t ≥ t_min and C_D moved less than this over one time unit
     pub steady: Real,
     pub t_min: Real,
     /// mean over this many final time units (0: the last value)
     pub average: Real,
-    pub adapt_every: u64,
-    /// wavelet tolerance on the velocity (units of U)
-    pub wavelet: Real,
-    pub cfl: Real,
-    pub dlmfd: DlmfdParams,
 }
 
 impl SphereRun {
-    pub fn new(re: Real, cells_per_d: u32) -> SphereRun {
-        SphereRun {
-            domain: SphereBox::Gerris,
+    /// The case file of `re` (see the file header) at `cells_per_d` in `domain`.
+    pub fn new(re: Real, cells_per_d: u32, domain: SphereBox) -> Result<SphereRun, DlmfdError> {
+        if !(re > 0.0 && re <= 1500.0) {
+            return Err(DlmfdError::Param {
+                what: "Reynolds number",
+                value: re,
+                allowed: "(0, 1500] (the range of the Clift correlation)",
+            });
+        }
+        let own = CASE_FILES.iter().find(|c| c.0 == re);
+        let (_, file, text) = own.copied().unwrap_or(CASE_FILES[0]);
+        let (roots, origin, centre) = domain.layout();
+        let setup = from_text(text, file, |case| {
+            if let Some(d) = case.dlmfd.as_mut() {
+                d.refine.cells_per_diameter = cells_per_d;
+                if let Some(p) = d.particles.first_mut() {
+                    p.centre = centre;
+                }
+            }
+            case.domain.roots = roots;
+            case.domain.origin = origin;
+        })?;
+        let u = match setup.bc.sides[0] {
+            Wall::Inlet { velocity } => velocity[0],
+            _ => 0.0,
+        };
+        let d = 2.0 * setup.particles.first().map_or(0.0, |p| p.radius);
+        let mut setup = setup;
+        if own.is_none() {
+            setup.flow.nu = u * d / re;
+        }
+        // the file and the validation's name must describe the same flow
+        let file_re = u * d / setup.flow.nu;
+        if setup.particles.len() != 1 || !((file_re - re).abs() <= 1e-9 * re) {
+            return Err(DlmfdError::Param {
+                what: "U D / nu of the sphere case file (one sphere, an inlet at x_lo)",
+                value: file_re,
+                allowed: "the Reynolds number of the validation it serves",
+            });
+        }
+        Ok(SphereRun {
+            t_end: setup.end_time,
+            setup,
+            domain,
             re,
             cells_per_d,
-            min_level: 3,
-            t_end: 30.0,
+            u,
+            d,
             steady: 2e-4,
             t_min: 5.0,
             average: 0.0,
-            adapt_every: 10,
-            wavelet: 0.01,
-            cfl: 0.8,
-            dlmfd: DlmfdParams::default(),
-        }
+        })
     }
 }
 
@@ -121,58 +190,19 @@ pub struct SphereResult {
 
 /// Run the fixed sphere; C_D from the multiplier force (seed eq. 18).
 pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
-    if !(case.re > 0.0 && case.re <= 1500.0) {
-        return Err(DlmfdError::Param {
-            what: "Reynolds number",
-            value: case.re,
-            allowed: "(0, 1500] (the range of the Clift correlation)",
-        });
-    }
     let t0 = Instant::now();
-    let (d, u0) = (1.0, 1.0);
-    let (roots, origin, centre) = case.domain.layout();
-    let domain = Domain::new(roots, origin, 8.0, [false; 3])?;
-    let particles = vec![Particle::sphere(d, 1.0, centre, Motion::Fixed)];
-    super::coupling::check_particles(&domain, &particles)?;
-    let refine = SurfaceRefine::for_diameter(&domain, d, case.cells_per_d, case.min_level)?;
-    let tree = refine.initial_tree(&domain, &particles);
-    let alpha = case.dlmfd.alpha;
-    let part = Partition::by_weight(&tree, comm.size(), |i| {
-        partition_weight(&domain, &particles, alpha, tree.key(i))
-    });
-    let mut bc = Boundaries::walls(&domain);
-    bc.sides = [
-        Wall::Inlet {
-            velocity: [u0, 0.0, 0.0],
-        },
-        Wall::Outflow,
-        Wall::FreeSlip,
-        Wall::FreeSlip,
-        Wall::FreeSlip,
-        Wall::FreeSlip,
-    ];
-    let params = FlowParams {
-        nu: u0 * d / case.re,
-        cfl: case.cfl,
-        tolerance: 1e-6,
-        viscous_limit: super::coupling::VISCOUS_STAGE_LIMIT,
-        ..FlowParams::default()
-    };
-    let mut flow = Flow::new(comm, tree, part, bc, params, |_| [u0, 0.0, 0.0])?;
-    let mut dl = Dlmfd::new(comm, &flow, particles, case.dlmfd.clone())?;
-    let adapt = AdaptParams {
-        tolerance: case.wavelet * u0,
-        min_level: case.min_level,
-        max_level: refine.max_level,
-    };
-    let norm = 0.5 * u0 * u0 * PI * d * d / 4.0 * case.dlmfd.rho_f;
+    let s = &case.setup;
+    let (d, u0) = (case.d, case.u);
+    let (domain, refine, adapt) = (&s.domain, &s.refine, &s.adapt);
+    let (mut flow, mut dl) = s.start(comm)?;
+    let norm = 0.5 * u0 * u0 * PI * d * d / 4.0 * s.params.rho_f;
     let mut history: Vec<(Real, Real)> = Vec::new();
     let (mut cell_steps, mut cells_max) = (0.0, flow.tree.len());
     let mut boundary_points;
     let mut step_wall = 0.0;
     loop {
-        if dl.steps > 0 && dl.steps % case.adapt_every == 0 {
-            dl.adapt(comm, &mut flow, &adapt, &refine)?;
+        if s.adapt_every > 0 && dl.steps > 0 && dl.steps % s.adapt_every == 0 {
+            dl.adapt(comm, &mut flow, adapt, refine)?;
         }
         let ts = Instant::now();
         let st = dl.step(comm, &mut flow)?;

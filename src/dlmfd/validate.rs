@@ -9,6 +9,11 @@
 //! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
 //! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
 //! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box.
+//!
+//! Every validation starts from its case file in `cases/` (`dlmfd_sphere_reRE`,
+//! `dlmfd_ten_cate_eN`, `dlmfd_cubic_array`, built in), changed only in its
+//! resolution (and, for the Gerris box, the box; for the cubic array, the sphere's
+//! size): `octograin run` on the file runs the same setup.
 
 use super::sphere::{run as run_sphere, SphereBox, SphereRun};
 use super::DlmfdError;
@@ -188,17 +193,22 @@ pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<R
     let mut figures = Vec::new();
     let last = resolutions.len() - 1;
     for (i, &n) in resolutions.iter().enumerate() {
-        let mut case = SphereRun::new(re, n);
-        if wide {
-            case.domain = SphereBox::Wide;
-        }
+        let sphere_box = if wide {
+            SphereBox::Wide
+        } else {
+            SphereBox::Gerris
+        };
+        let mut case = SphereRun::new(re, n, sphere_box)?;
         if quick {
             case.t_end = 6.0;
             case.t_min = 3.0;
             case.steady = 2e-3;
         }
         if re >= 300.0 {
-            case.t_end = if quick { 10.0 } else { 120.0 };
+            // the files of the unsteady cases run to 120 D/U
+            if quick {
+                case.t_end = 10.0;
+            }
             case.t_min = case.t_end;
             case.average = if quick { 2.0 } else { 40.0 };
         }
@@ -284,7 +294,7 @@ fn ten_cate(
     let last = levels.len() - 1;
     let mut curves: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
     for (i, &level) in levels.iter().enumerate() {
-        let mut run = SettlingRun::new(case, level);
+        let mut run = SettlingRun::new(case, level)?;
         if quick {
             run.t_end = 0.25;
         }
@@ -394,7 +404,7 @@ fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repor
     let mut figures = Vec::new();
     for (i, &level) in levels.iter().enumerate() {
         for &(c, k_ref) in &fractions {
-            let r = cubic(comm, &CubicRun::new(c, level))?;
+            let r = cubic(comm, &CubicRun::new(c, level)?)?;
             let tag = format!("{name} c {c} {:.1} cells/D", r.cells_per_d);
             let gate = if i == levels.len() - 1 && !quick && rest.is_empty() {
                 0.03
@@ -442,8 +452,7 @@ fn drag_curve(
     let mut figures = Vec::new();
     let mut points = Vec::new();
     for re in [10.0, 20.0, 50.0, 100.0, 200.0] {
-        let mut case = SphereRun::new(re, n);
-        case.domain = SphereBox::Wide;
+        let case = SphereRun::new(re, n, SphereBox::Wide)?;
         let r = run_sphere(comm, &case)?;
         let tag = format!("{name} Re {re} {n} cells/D");
         figures.push(figure(

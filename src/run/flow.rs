@@ -125,7 +125,7 @@ fn reference(f: &FlowSpec, k: Real, times: &[Real]) -> Option<(&'static str, Vec
     ))
 }
 
-fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
+pub(super) fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
     Row {
         step: flow.step,
         time: flow.t,
@@ -139,7 +139,7 @@ fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
     }
 }
 
-fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), Error> {
+pub(super) fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), Error> {
     let n = flow.n_own();
     let lo = flow.mesh.layout.lo;
     let d = flow.tree.domain();
@@ -172,7 +172,7 @@ fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), E
 }
 
 /// The monitor written on the root; every rank gets its result.
-fn write_monitor(
+pub(super) fn write_monitor(
     comm: &Comm,
     monitor: &Monitor,
     title: &str,

@@ -8,6 +8,7 @@
 pub mod dem;
 pub mod dem_checkpoint;
 pub mod dem_setup;
+pub mod dlmfd;
 pub mod flow;
 pub mod manufactured;
 pub mod mesh;
@@ -128,7 +129,11 @@ impl std::fmt::Display for MeshSummary {
 }
 
 pub fn mesh_summary(case: &Case) -> Result<MeshSummary, Error> {
-    let tree = mesh::initial(case)?;
+    let tree = if case.dlmfd.is_some() {
+        dlmfd::initial_tree(case, &case.output.name)?
+    } else {
+        mesh::initial(case)?
+    };
     let d = tree.domain();
     Ok(MeshSummary {
         cells: tree.len(),

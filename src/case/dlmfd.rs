@@ -1,0 +1,219 @@
+//! `[dlmfd]`: resolved particles in a Navier–Stokes case, by the distributed
+//! Lagrange multiplier / fictitious domain method (`crate::dlmfd`: Glowinski et al.
+//! 1999, Wachs 2011; seed eqs. 1–5, 18–19). The fluid is the `[flow]` table's (ν,
+//! sides, initial field, time step, wavelet adaptation); `[dlmfd]` adds the
+//! particles (`[[dlmfd.particles]]`: shape, size, density, centre, orientation,
+//! velocity, motion "fixed" | "imposed" | "free"), the fluid density ρ_f (forces
+//! are ρ_f × the multiplier sums), the coupling's settings (boundary-point spacing
+//! α, the viscous stage, the Uzawa stopping rule `[dlmfd.uzawa]`), the
+//! surface-following mesh (`[dlmfd.refine]`: cells per diameter or the surface
+//! level `mesh.max_level`, shell and grading), gravity and the wall contacts of
+//! free particles (`[dlmfd.wall_contact]`).
+//!
+//! These are the file's shapes only: `dlmfd::setup` maps them onto the solver's
+//! own structs (`DlmfdParams`, `UzawaParams`, `WallContact`, `SurfaceRefine`,
+//! `Particle`), whose `Default`s give the defaults here, so the two cannot drift.
+//! Ranges are checked in `dlmfd_check.rs`; the meaning of every key is in `keys.rs`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::dlmfd::{DlmfdParams, SurfaceRefine, UzawaParams, WallContact};
+use crate::math::{Real, Vec3};
+
+/// `[dlmfd]`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DlmfdSpec {
+    /// ρ_f (kg/m³).
+    pub fluid_density: Real,
+    /// Boundary-point spacing / local cell size.
+    pub alpha: Real,
+    /// Boundary points retracted inwards by this × the surface cell size.
+    pub retract: Real,
+    /// Impose the constraint inside the viscous solve too.
+    pub viscous_stage: bool,
+    /// Gravity on free particles (their buoyant weight) (m/s²).
+    pub gravity: Vec3,
+    /// A velocity the flow will reach (m/s): dt ≤ cfl h / velocity_scale at the
+    /// surface cell size h, for the first steps from rest; 0: no such cap.
+    pub velocity_scale: Real,
+    pub uzawa: UzawaSpec,
+    pub refine: RefineSurfaceSpec,
+    pub wall_contact: WallContactSpec,
+    pub particles: Vec<ParticleSpec>,
+}
+
+impl Default for DlmfdSpec {
+    fn default() -> DlmfdSpec {
+        let p = DlmfdParams::default();
+        DlmfdSpec {
+            fluid_density: p.rho_f,
+            alpha: p.alpha,
+            retract: p.retract,
+            viscous_stage: p.viscous_stage,
+            gravity: p.gravity,
+            velocity_scale: 0.0,
+            uzawa: UzawaSpec::default(),
+            refine: RefineSurfaceSpec::default(),
+            wall_contact: WallContactSpec::default(),
+            particles: Vec::new(),
+        }
+    }
+}
+
+/// `[dlmfd.uzawa]`: the stopping rule of the constraint solve.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UzawaSpec {
+    /// RMS constraint residual relative to the largest velocity on the points.
+    pub tolerance: Real,
+    pub max_iterations: u32,
+}
+
+impl Default for UzawaSpec {
+    fn default() -> UzawaSpec {
+        let u = UzawaParams::default();
+        UzawaSpec {
+            tolerance: u.tolerance,
+            max_iterations: u.max_iterations as u32,
+        }
+    }
+}
+
+/// `[dlmfd.refine]`: the mesh around the particle surfaces.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RefineSurfaceSpec {
+    /// Cells across the smallest particle's diameter (a power of two); 0: the
+    /// surface sits at `mesh.max_level`.
+    pub cells_per_diameter: u32,
+    /// Half-width of the finest shell, in surface cells.
+    pub shell: Real,
+    /// Cells of each coarser level before the next coarsening.
+    pub grading: Real,
+}
+
+impl Default for RefineSurfaceSpec {
+    fn default() -> RefineSurfaceSpec {
+        // the shell and grading `SurfaceRefine::for_diameter` uses
+        let r = SurfaceRefine {
+            max_level: 0,
+            min_level: 0,
+            shell: 3.0,
+            grading: 4.0,
+        };
+        RefineSurfaceSpec {
+            cells_per_diameter: 0,
+            shell: r.shell,
+            grading: r.grading,
+        }
+    }
+}
+
+/// `[dlmfd.wall_contact]`: free particles against the domain's walls.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallContactSpec {
+    /// Contact duration (s); 0: no contacts.
+    pub contact_time: Real,
+    pub restitution: Real,
+    /// The contact starts at this gap, in surface cells.
+    pub range_cells: Real,
+}
+
+impl Default for WallContactSpec {
+    fn default() -> WallContactSpec {
+        let w = WallContact::default();
+        WallContactSpec {
+            contact_time: w.contact_time,
+            restitution: w.restitution,
+            range_cells: w.range_cells,
+        }
+    }
+}
+
+/// The shape of a particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParticleShape {
+    /// `diameter`.
+    Sphere,
+    /// `edge`.
+    Cube,
+    /// The convex hull of `vertices`.
+    Polyhedron,
+}
+
+impl ParticleShape {
+    pub fn name(self) -> &'static str {
+        match self {
+            ParticleShape::Sphere => "sphere",
+            ParticleShape::Cube => "cube",
+            ParticleShape::Polyhedron => "polyhedron",
+        }
+    }
+
+    /// The size key this shape takes (and the only one).
+    pub fn size_key(self) -> &'static str {
+        match self {
+            ParticleShape::Sphere => "diameter",
+            ParticleShape::Cube => "edge",
+            ParticleShape::Polyhedron => "vertices",
+        }
+    }
+}
+
+/// How a particle moves (`crate::dlmfd::Motion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionSpec {
+    /// At rest (U = ω = 0).
+    Fixed,
+    /// U and ω imposed and constant; the particle stays where it is.
+    Imposed,
+    /// Newton–Euler under the fluid force, gravity and the wall contacts.
+    Free,
+}
+
+impl MotionSpec {
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionSpec::Fixed => "fixed",
+            MotionSpec::Imposed => "imposed",
+            MotionSpec::Free => "free",
+        }
+    }
+}
+
+/// `[[dlmfd.particles]]`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSpec {
+    pub shape: ParticleShape,
+    /// Sphere diameter (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter: Option<Real>,
+    /// Cube edge (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<Real>,
+    /// Points whose convex hull is the particle (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<Vec3>>,
+    /// Density (kg/m³).
+    pub density: Real,
+    /// Centre of mass (m).
+    pub centre: Vec3,
+    /// Body → world rotation, a unit quaternion [w, x, y, z], applied to the
+    /// shape as its points were given.
+    #[serde(default = "identity")]
+    pub orientation: [Real; 4],
+    #[serde(default)]
+    pub velocity: Vec3,
+    #[serde(default)]
+    pub omega: Vec3,
+    pub motion: MotionSpec,
+}
+
+fn identity() -> [Real; 4] {
+    [1.0, 0.0, 0.0, 0.0]
+}

@@ -1,0 +1,247 @@
+//! Checks of `[dlmfd]`: every range, the size key each particle shape takes, the
+//! keys a DLM/FD case does not read, then the particles themselves — built as the
+//! run builds them (`dlmfd::setup::build`) and handed to the coupling's own
+//! start-up checks (`check_particles`: density, size, orientation, partly outside
+//! a bounded side, overlapping), so that a bad case is refused before the run.
+//! Each failure names the line and the key (`dlmfd.particles[1].centre` for the
+//! second of two overlapping particles).
+
+use super::dlmfd::{DlmfdSpec, MotionSpec};
+use super::error::CaseError;
+use super::spec::Case;
+use super::validate::{list, real, Checker};
+use crate::dlmfd::coupling::VISCOUS_STAGE_LIMIT;
+use crate::math::Real;
+
+/// Largest `dlmfd.uzawa.max_iterations`.
+pub const MAX_UZAWA_ITERATIONS: u32 = 100_000;
+
+pub(crate) fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseError> {
+    if !case.mesh.refine.is_empty() {
+        return Err(c.error(
+            c.index.line_of("mesh.refine"),
+            "mesh.refine",
+            "(set)",
+            "not in a DLM/FD case: the mesh follows the particle surfaces ([dlmfd.refine]) and the flow ([flow.adapt])".into(),
+        ));
+    }
+    if case.output.checkpoint_every > 0 {
+        return Err(c.error(
+            c.index.line_of("output.checkpoint_every"),
+            "output.checkpoint_every",
+            case.output.checkpoint_every,
+            "0 in a DLM/FD case (its checkpoints are not written yet)".into(),
+        ));
+    }
+    let f = case.flow.as_ref();
+    let end_time = f.map_or(0.0, |f| f.end_time);
+    if end_time <= 0.0 && !c.index.contains("run.steps") {
+        return Err(CaseError::MissingKey {
+            file: c.file.to_string(),
+            line: c.index.line_of("flow"),
+            key: "flow.end_time".into(),
+            allowed: "required in a DLM/FD case (> 0), or run.steps: where the run stops".into(),
+        });
+    }
+    c.positive("dlmfd.fluid_density", d.fluid_density)?;
+    c.ensure(
+        (0.25..=4.0).contains(&d.alpha),
+        "dlmfd.alpha",
+        real(d.alpha),
+        None,
+    )?;
+    c.ensure(
+        (0.0..=1.0).contains(&d.retract),
+        "dlmfd.retract",
+        real(d.retract),
+        None,
+    )?;
+    c.finite3("dlmfd.gravity", &d.gravity)?;
+    c.ensure(
+        d.velocity_scale.is_finite() && d.velocity_scale >= 0.0,
+        "dlmfd.velocity_scale",
+        real(d.velocity_scale),
+        None,
+    )?;
+    let u = &d.uzawa;
+    c.ensure(
+        u.tolerance > 0.0 && u.tolerance < 1.0,
+        "dlmfd.uzawa.tolerance",
+        real(u.tolerance),
+        None,
+    )?;
+    c.ensure(
+        (1..=MAX_UZAWA_ITERATIONS).contains(&u.max_iterations),
+        "dlmfd.uzawa.max_iterations",
+        u.max_iterations,
+        None,
+    )?;
+    let r = &d.refine;
+    let n = r.cells_per_diameter;
+    c.ensure(
+        n == 0 || ((4..=256).contains(&n) && n.is_power_of_two()),
+        "dlmfd.refine.cells_per_diameter",
+        n,
+        None,
+    )?;
+    c.positive("dlmfd.refine.shell", r.shell)?;
+    c.positive("dlmfd.refine.grading", r.grading)?;
+    let w = &d.wall_contact;
+    c.ensure(
+        w.contact_time.is_finite() && w.contact_time >= 0.0,
+        "dlmfd.wall_contact.contact_time",
+        real(w.contact_time),
+        None,
+    )?;
+    c.ensure(
+        w.restitution > 0.0 && w.restitution <= 1.0,
+        "dlmfd.wall_contact.restitution",
+        real(w.restitution),
+        None,
+    )?;
+    c.ensure(
+        (0.0..=4.0).contains(&w.range_cells),
+        "dlmfd.wall_contact.range_cells",
+        real(w.range_cells),
+        None,
+    )?;
+    if let Some(f) = f {
+        let vl = f.viscous_limit;
+        if d.viscous_stage && f.nu > 0.0 && !(vl > 0.0 && vl <= VISCOUS_STAGE_LIMIT) {
+            return Err(c.error(
+                c.line_for(&["flow.viscous_limit", "dlmfd.viscous_stage"]),
+                "flow.viscous_limit",
+                real(vl),
+                format!(
+                    "(0, {VISCOUS_STAGE_LIMIT}] with dlmfd.viscous_stage = true: the viscous-stage forcing grows unstable near nu dt/h^2 = 1; or set dlmfd.viscous_stage = false"
+                ),
+            ));
+        }
+    }
+    if d.particles.is_empty() {
+        return Err(c.error(
+            c.index.line_of("dlmfd"),
+            "dlmfd.particles",
+            "(none)",
+            super::keys::allowed("dlmfd.particles").into(),
+        ));
+    }
+    for (k, p) in d.particles.iter().enumerate() {
+        let at = |key: &str| format!("dlmfd.particles[{k}].{key}");
+        let own = p.shape.size_key();
+        for key in ["diameter", "edge", "vertices"] {
+            if key != own && c.index.contains(&at(key)) {
+                return Err(c.error(
+                    c.index.line_of(&at(key)),
+                    &at(key),
+                    "(set)",
+                    format!("shape = \"{}\" takes {own}", p.shape.name()),
+                ));
+            }
+        }
+        if !c.index.contains(&at(own)) {
+            return Err(CaseError::MissingKey {
+                file: c.file.to_string(),
+                line: c.index.line_of(&at("shape")),
+                key: at(own),
+                allowed: format!(
+                    "required for shape = \"{}\": {}",
+                    p.shape.name(),
+                    super::keys::allowed(&at(own))
+                ),
+            });
+        }
+        for (key, v) in [("diameter", p.diameter), ("edge", p.edge)] {
+            if let Some(v) = v {
+                c.positive(&at(key), v)?;
+            }
+        }
+        if let Some(v) = &p.vertices {
+            for (i, x) in v.iter().enumerate() {
+                c.finite3(&format!("{}[{i}]", at("vertices")), x)?;
+            }
+        }
+        c.positive(&at("density"), p.density)?;
+        c.finite3(&at("centre"), &p.centre)?;
+        let q = p.orientation;
+        let norm = q.iter().map(|x| x * x).sum::<Real>().sqrt();
+        c.ensure(
+            norm.is_finite() && (norm - 1.0).abs() <= 1e-9,
+            &at("orientation"),
+            list(&q),
+            Some(format!("here the norm is {norm:?}")),
+        )?;
+        c.finite3(&at("velocity"), &p.velocity)?;
+        c.finite3(&at("omega"), &p.omega)?;
+        if p.motion == MotionSpec::Fixed {
+            for (key, v) in [("velocity", p.velocity), ("omega", p.omega)] {
+                if v.iter().any(|x| *x != 0.0) {
+                    return Err(c.error(
+                        c.index.line_of(&at(key)),
+                        &at(key),
+                        list(&v),
+                        "[0.0, 0.0, 0.0] for motion = \"fixed\" (\"imposed\" holds a velocity)"
+                            .into(),
+                    ));
+                }
+            }
+        }
+    }
+    let setup = crate::dlmfd::setup::build(case, c.file).map_err(|e| with_line(c, e))?;
+    let level = setup.refine.max_level;
+    if n > 0 && c.index.contains("mesh.max_level") && case.mesh.max_level != level {
+        return Err(c.error(
+            c.index.line_of("mesh.max_level"),
+            "mesh.max_level",
+            case.mesh.max_level,
+            format!(
+                "{level} (the surface level of dlmfd.refine.cells_per_diameter = {n}), or leave it out"
+            ),
+        ));
+    }
+    c.ensure(
+        level >= case.mesh.level && level <= crate::octree::MAX_LEVEL,
+        if n > 0 {
+            "dlmfd.refine.cells_per_diameter"
+        } else {
+            "mesh.max_level"
+        },
+        if n > 0 { n } else { u32::from(level) },
+        Some(format!(
+            "the surface level {level} must lie in mesh.level = {}..={}",
+            case.mesh.level,
+            crate::octree::MAX_LEVEL
+        )),
+    )
+}
+
+/// The setup's error, with the line of its key.
+fn with_line(c: &Checker, e: CaseError) -> CaseError {
+    match e {
+        CaseError::OutOfRange {
+            file,
+            line: None,
+            key,
+            value,
+            allowed,
+        } => CaseError::OutOfRange {
+            file,
+            line: c.index.line_of(&key),
+            key,
+            value,
+            allowed,
+        },
+        CaseError::MissingKey {
+            file,
+            line: None,
+            key,
+            allowed,
+        } => CaseError::MissingKey {
+            file,
+            line: c.index.line_of(&key),
+            key,
+            allowed,
+        },
+        other => other,
+    }
+}

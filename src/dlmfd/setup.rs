@@ -1,0 +1,281 @@
+//! A DLM/FD run from a case file: `[flow]` and `[dlmfd]` mapped onto the solver's
+//! own structs — the domain and its sides, `FlowParams`, the particles
+//! (`Particle`), `DlmfdParams` (with `UzawaParams` and `WallContact`), the
+//! surface-following mesh (`SurfaceRefine`) and the wavelet adaptation
+//! (`AdaptParams`) — and the start of the run from them (the tree refined to the
+//! surfaces, partitioned by the multiplier points, the flow at t = 0, the
+//! constraint). `octograin run` and the `validate` commands both start here, the
+//! validations from the case files of `cases/` with the resolution overridden, so
+//! that a case file and its validation run the same setup.
+//!
+//! The surface level is `SurfaceRefine::for_diameter` of `dlmfd.refine.
+//! cells_per_diameter` across the smallest particle (its volume-equivalent
+//! diameter for a non-sphere), or `mesh.max_level` when that key is 0. With
+//! `dlmfd.velocity_scale` = U_s > 0 the step is capped at cfl · h / U_s at the
+//! surface cell size h: a fluid at rest gives the CFL rule nothing to go on, and
+//! U_s says how fast it will soon move (ten Cate's gravitational scale
+//! √((ρ_p/ρ_f − 1) g d)).
+
+use super::coupling::check_particles;
+use super::points::partition_weight;
+use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine};
+use crate::case::{Case, CaseError, DlmfdSpec, FlowSpec, MotionSpec, ParticleShape};
+use crate::flow::{setup as flow_setup, AdaptParams, Boundaries, Flow, FlowParams};
+use crate::math::Real;
+use crate::octree::Domain;
+use crate::parallel::{Comm, Partition};
+use crate::shape::Shape;
+
+/// Everything a DLM/FD run starts from.
+#[derive(Clone)]
+pub struct Setup {
+    pub domain: Domain,
+    pub bc: Boundaries,
+    pub flow: FlowParams,
+    /// the `[flow]` table (its initial field)
+    pub fluid: FlowSpec,
+    pub particles: Vec<Particle>,
+    pub params: DlmfdParams,
+    pub refine: SurfaceRefine,
+    pub adapt: AdaptParams,
+    /// adapt every this many steps; 0: the mesh stays as built
+    pub adapt_every: u64,
+    /// `flow.end_time` (0: `run.steps` steps)
+    pub end_time: Real,
+    pub steps: u64,
+}
+
+/// A case error about `key` (the line is filled in by the case checker).
+fn bad(file: &str, key: String, value: impl std::fmt::Display, allowed: String) -> CaseError {
+    CaseError::OutOfRange {
+        file: file.to_string(),
+        line: None,
+        key,
+        value: value.to_string(),
+        allowed,
+    }
+}
+
+/// The particles of `[[dlmfd.particles]]`, in file order (not yet checked
+/// against the domain or each other).
+pub fn particles(d: &DlmfdSpec, file: &str) -> Result<Vec<Particle>, CaseError> {
+    let mut out = Vec::with_capacity(d.particles.len());
+    for (k, ps) in d.particles.iter().enumerate() {
+        let at = |key: &str| format!("dlmfd.particles[{k}].{key}");
+        let size_key = at(ps.shape.size_key());
+        let missing = || CaseError::MissingKey {
+            file: file.to_string(),
+            line: None,
+            key: size_key.clone(),
+            allowed: format!(
+                "required for shape = \"{}\": {}",
+                ps.shape.name(),
+                crate::case::keys::allowed(&size_key)
+            ),
+        };
+        let shape = match ps.shape {
+            ParticleShape::Sphere => Ok(Shape::Sphere),
+            ParticleShape::Cube => Shape::cube(ps.edge.ok_or_else(missing)?),
+            ParticleShape::Polyhedron => {
+                Shape::convex("polyhedron", ps.vertices.as_ref().ok_or_else(missing)?)
+            }
+        }
+        .map_err(|e| bad(file, size_key.clone(), "(this shape)", e.to_string()))?;
+        let motion = match ps.motion {
+            MotionSpec::Fixed => Motion::Fixed,
+            MotionSpec::Imposed => Motion::Imposed,
+            MotionSpec::Free => Motion::Free,
+        };
+        let mut p = match ps.shape {
+            ParticleShape::Sphere => {
+                let dia = ps.diameter.ok_or_else(missing)?;
+                Particle::sphere(dia, ps.density, ps.centre, motion)
+            }
+            _ => {
+                let mut p = Particle::sphere(0.0, ps.density, ps.centre, motion);
+                p.radius = shape.bounding_radius(0.0);
+                p.shape = shape;
+                p
+            }
+        };
+        p.orientation = if p.shape.is_sphere() {
+            ps.orientation
+        } else {
+            // the body frame is the principal one: turn the points as given
+            crate::dem::particles::compose(ps.orientation, p.shape.frame())
+        };
+        p.velocity = ps.velocity;
+        p.omega = ps.omega;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// The diameter the mesh resolves: the smallest particle's (volume-equivalent
+/// for a non-sphere).
+pub fn resolved_diameter(particles: &[Particle]) -> Real {
+    particles
+        .iter()
+        .map(|p| {
+            if p.shape.is_sphere() {
+                2.0 * p.radius
+            } else {
+                (6.0 * p.volume() / std::f64::consts::PI).cbrt()
+            }
+        })
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// The case's key for a refused particle (`check_particles`).
+pub fn particle_error(e: &DlmfdError, file: &str, d: &DlmfdSpec) -> CaseError {
+    let at = |k: usize, key: &str| format!("dlmfd.particles[{k}].{key}");
+    let (key, value) = match e {
+        DlmfdError::Density { index, value } => (at(*index, "density"), format!("{value:?}")),
+        DlmfdError::Size { index, value, .. } => {
+            let key = d
+                .particles
+                .get(*index)
+                .map_or("diameter", |p| p.shape.size_key());
+            (at(*index, key), format!("{value:?}"))
+        }
+        DlmfdError::Quaternion { index, q, .. } => (at(*index, "orientation"), format!("{q:?}")),
+        DlmfdError::Outside { index, centre, .. } => (at(*index, "centre"), format!("{centre:?}")),
+        DlmfdError::Overlap { b, cb, .. } => (at(*b, "centre"), format!("{cb:?}")),
+        other => ("dlmfd".to_string(), format!("({other})")),
+    };
+    let allowed = match e {
+        DlmfdError::Outside { .. } | DlmfdError::Overlap { .. } | DlmfdError::Quaternion { .. } => {
+            format!("{} ({e})", crate::case::keys::allowed(&key))
+        }
+        _ => crate::case::keys::allowed(&key).to_string(),
+    };
+    bad(file, key, value, allowed)
+}
+
+/// Map the case onto the solver's structs; `file` names the case in errors.
+pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
+    let (Some(f), Some(d)) = (&case.flow, &case.dlmfd) else {
+        return Err(CaseError::MissingKey {
+            file: file.to_string(),
+            line: None,
+            key: if case.flow.is_none() { "flow" } else { "dlmfd" }.into(),
+            allowed: "required: a DLM/FD case has a [flow] and a [dlmfd] table".into(),
+        });
+    };
+    let domain = crate::run::mesh::domain(case)
+        .map_err(|e| bad(file, "domain.roots".into(), "(this domain)", e.to_string()))?;
+    let particles = particles(d, file)?;
+    if particles.is_empty() {
+        return Err(bad(
+            file,
+            "dlmfd.particles".into(),
+            "(none)",
+            crate::case::keys::allowed("dlmfd.particles").into(),
+        ));
+    }
+    check_particles(&domain, &particles).map_err(|e| particle_error(&e, file, d))?;
+    let defaults = DlmfdParams::default();
+    let params = DlmfdParams {
+        alpha: d.alpha,
+        rho_f: d.fluid_density,
+        retract: d.retract,
+        viscous_stage: d.viscous_stage,
+        gravity: d.gravity,
+        uzawa: super::UzawaParams {
+            tolerance: d.uzawa.tolerance,
+            max_iterations: d.uzawa.max_iterations as usize,
+        },
+        contact: super::WallContact {
+            contact_time: d.wall_contact.contact_time,
+            restitution: d.wall_contact.restitution,
+            range_cells: d.wall_contact.range_cells,
+        },
+        ..defaults
+    };
+    params
+        .check()
+        .map_err(|e| bad(file, "dlmfd".into(), "(these settings)", e.to_string()))?;
+    let min_level = case.mesh.level;
+    let mut refine = if d.refine.cells_per_diameter > 0 {
+        let dia = resolved_diameter(&particles);
+        SurfaceRefine::for_diameter(&domain, dia, d.refine.cells_per_diameter, min_level).map_err(
+            |e| {
+                bad(
+                    file,
+                    "dlmfd.refine.cells_per_diameter".into(),
+                    d.refine.cells_per_diameter,
+                    format!(
+                        "{} ({e}; mesh.level = {min_level})",
+                        crate::case::keys::allowed("dlmfd.refine.cells_per_diameter")
+                    ),
+                )
+            },
+        )?
+    } else {
+        SurfaceRefine {
+            max_level: case.mesh.max_level,
+            min_level,
+            shell: 0.0,
+            grading: 0.0,
+        }
+    };
+    refine.shell = d.refine.shell;
+    refine.grading = d.refine.grading;
+    let mut flow = flow_setup::params(f);
+    if d.velocity_scale > 0.0 {
+        let h = domain.cell_size(refine.max_level);
+        flow.dt_max = flow.dt_max.min(f.cfl * h / d.velocity_scale);
+    }
+    let adapt = AdaptParams {
+        tolerance: f.adapt.tolerance,
+        min_level,
+        max_level: refine.max_level,
+    };
+    Ok(Setup {
+        bc: flow_setup::boundaries(&domain, &f.sides),
+        domain,
+        flow,
+        fluid: f.clone(),
+        particles,
+        params,
+        refine,
+        adapt,
+        adapt_every: f.adapt.every as u64,
+        end_time: f.end_time,
+        steps: case.run.steps as u64,
+    })
+}
+
+/// `text` (a case file's contents, `file` its name) read and checked as
+/// `octograin check` does, then changed by `edit` (a resolution, a box), then
+/// mapped: how the validations start from the files of `cases/`.
+pub fn from_text(
+    text: &str,
+    file: &str,
+    edit: impl FnOnce(&mut Case),
+) -> Result<Setup, DlmfdError> {
+    let mut case = crate::case::parse(text, file)?;
+    edit(&mut case);
+    Ok(build(&case, file)?)
+}
+
+impl Setup {
+    /// The starting tree (refined to the surfaces), partitioned by the multiplier
+    /// points, the flow at t = 0 on it and the particles' constraint.
+    pub fn start(&self, comm: &Comm) -> Result<(Flow, Dlmfd), DlmfdError> {
+        let tree = self.refine.initial_tree(&self.domain, &self.particles);
+        let alpha = self.params.alpha;
+        let part = Partition::by_weight(&tree, comm.size(), |i| {
+            partition_weight(&self.domain, &self.particles, alpha, tree.key(i))
+        });
+        let initial = flow_setup::initial(&self.fluid, &self.domain);
+        let flow = Flow::new(comm, tree, part, self.bc, self.flow.clone(), initial)?;
+        let dl = Dlmfd::new(comm, &flow, self.particles.clone(), self.params.clone())?;
+        Ok((flow, dl))
+    }
+
+    /// Cell size at the particle surfaces.
+    pub fn surface_h(&self) -> Real {
+        self.domain.cell_size(self.refine.max_level)
+    }
+}

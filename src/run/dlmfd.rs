@@ -1,0 +1,387 @@
+//! Running a DLM/FD case (a case with `[flow]` and `[dlmfd]`): the setup of
+//! `dlmfd::setup` (mesh refined to the particle surfaces, partitioned by the
+//! multiplier points), then per step the named stages `adapt` (every
+//! `flow.adapt.every` steps: the wavelet criterion and the surface shells, the
+//! constraint rebuilt), `step` (the coupled step, `Dlmfd::step`: the flow step with
+//! the rigidity constraint as its hook, the forces, Newton–Euler of the free
+//! particles), `monitor` and `output` (VTKHDF of the flow every `output.every`
+//! steps with a `.series` index, as a flow run writes). The run ends at
+//! `flow.end_time` (the last step shortened to hit it) or after `run.steps` steps.
+//!
+//! Written besides: `NAME_monitor.csv` / `NAME_energy.png` (the flow monitor),
+//! `NAME_particles.csv` (per step and particle: centre, velocity, angular velocity,
+//! force F = −ρ_f Σ μ and torque, seed eqs. 18–19) and `NAME_dlmfd.csv` (per step:
+//! Uzawa iterations and residual, boundary and interior points, the flow and the
+//! DLM/FD wall time). The summary reports per particle the last force and torque
+//! and, for a sphere in a stream (an inlet side), C_D = F·Û / (½ ρ_f U² π d²/4) at
+//! Re = U d / ν (VALIDATION.md's conventions), the Uzawa iterations per step and
+//! the DLM/FD share of the step time. A failed step stops the run with its error;
+//! what was written stays (the CSVs up to the last good step).
+
+use super::flow::{checksum, kinetic_energy, row, write_monitor, write_snapshot};
+use super::monitor::Monitor;
+use super::stages::Stages;
+use super::RunOptions;
+use crate::case::Case;
+use crate::dlmfd::setup::{build, Setup};
+use crate::dlmfd::{Dlmfd, DlmfdStats, Motion};
+use crate::error::Error;
+use crate::flow::{Flow, Wall};
+use crate::io::{IoError, Series};
+use crate::math::{Real, Vec3};
+use crate::parallel::Comm;
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One particle at the end of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct ParticleSummary {
+    pub index: usize,
+    pub shape: String,
+    pub motion: Motion,
+    pub centre: Vec3,
+    pub velocity: Vec3,
+    pub omega: Vec3,
+    /// hydrodynamic force and torque of the last step (N, N m)
+    pub force: Vec3,
+    pub torque: Vec3,
+    /// F·Û / (½ ρ_f U² π d²/4) for a sphere in a stream of velocity U (the inlet's)
+    pub drag_coefficient: Option<Real>,
+    /// U d / ν, with it
+    pub reynolds: Option<Real>,
+}
+
+/// What a DLM/FD run did.
+#[derive(Clone, Debug, Serialize)]
+pub struct DlmfdSummary {
+    pub case: String,
+    pub steps: u64,
+    pub time: Real,
+    pub cells: usize,
+    pub cells_per_level: Vec<usize>,
+    pub surface_level: u8,
+    pub ranks: usize,
+    pub threads: usize,
+    pub particles: Vec<ParticleSummary>,
+    pub uzawa_iterations_per_step: Real,
+    pub uzawa_iterations_max: usize,
+    /// DLM/FD wall time / (flow + DLM/FD wall time) of the coupled steps
+    pub dlmfd_share: Real,
+    pub dlmfd_s: Real,
+    pub flow_s: Real,
+    pub boundary_points: usize,
+    pub interior_points: usize,
+    pub kinetic_energy: Real,
+    pub max_divergence: Real,
+    pub adapts: usize,
+    pub checksum: String,
+    pub output_dir: String,
+    pub series: Option<String>,
+    pub particles_csv: String,
+    pub dlmfd_csv: String,
+    pub monitor_csv: String,
+    pub plot_png: String,
+    pub stages: Stages,
+    pub solver_stages: Stages,
+    pub wall_s: Real,
+}
+
+impl std::fmt::Display for DlmfdSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "DLM/FD case {}: {} particle(s), {} steps to t = {:.6}, {} cells (surface level {}) on {} rank(s) x {} thread(s)",
+            self.case,
+            self.particles.len(),
+            self.steps,
+            self.time,
+            self.cells,
+            self.surface_level,
+            self.ranks,
+            self.threads
+        )?;
+        writeln!(f, "cells per level: {:?}", self.cells_per_level)?;
+        for p in &self.particles {
+            write!(
+                f,
+                "particle {} ({}, {:?}): centre {:?}, force {:?}, torque {:?}",
+                p.index, p.shape, p.motion, p.centre, p.force, p.torque
+            )?;
+            if let (Some(cd), Some(re)) = (p.drag_coefficient, p.reynolds) {
+                write!(f, ", C_D {cd:.5} at Re {re:.4}")?;
+            }
+            writeln!(f)?;
+        }
+        writeln!(
+            f,
+            "uzawa iterations per step {:.2} (max {}); DLM/FD share of step time {:.1} %; {} boundary + {} interior points",
+            self.uzawa_iterations_per_step,
+            self.uzawa_iterations_max,
+            100.0 * self.dlmfd_share,
+            self.boundary_points,
+            self.interior_points
+        )?;
+        writeln!(
+            f,
+            "kinetic energy {:.6e}; max |div u| after projection {:.3e}; {} adapts",
+            self.kinetic_energy, self.max_divergence, self.adapts
+        )?;
+        writeln!(f, "checksum {}", self.checksum)?;
+        writeln!(f, "stages:")?;
+        write!(f, "{}", self.stages)?;
+        writeln!(f, "solver stages:")?;
+        write!(f, "{}", self.solver_stages)?;
+        match &self.series {
+            Some(s) => writeln!(f, "output: {s} (open it in ParaView)")?,
+            None => writeln!(f, "output: no snapshots requested")?,
+        }
+        writeln!(
+            f,
+            "particles: {}; coupling: {}",
+            self.particles_csv, self.dlmfd_csv
+        )?;
+        writeln!(f, "monitor: {} and {}", self.monitor_csv, self.plot_png)
+    }
+}
+
+/// The stream a sphere's C_D refers to: the first inlet side's velocity.
+fn stream(setup: &Setup) -> Option<Vec3> {
+    setup.bc.sides.iter().find_map(|w| match w {
+        Wall::Inlet { velocity } if velocity.iter().any(|v| *v != 0.0) => Some(*velocity),
+        _ => None,
+    })
+}
+
+fn summaries(setup: &Setup, dl: &Dlmfd) -> Vec<ParticleSummary> {
+    let n = dl.particles.len();
+    let last = &dl.series[dl.series.len().saturating_sub(n)..];
+    let u = stream(setup);
+    let (rho, nu) = (dl.params.rho_f, setup.flow.nu);
+    dl.particles
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let rec = last.iter().find(|r| r.particle == i);
+            let force = rec.map_or([0.0; 3], |r| r.force);
+            let torque = rec.map_or([0.0; 3], |r| r.torque);
+            let (cd, re) = match (u, p.shape.is_sphere()) {
+                (Some(u), true) => {
+                    let speed = u.iter().map(|v| v * v).sum::<Real>().sqrt();
+                    let along: Real = (0..3).map(|a| force[a] * u[a] / speed).sum();
+                    let d = 2.0 * p.radius;
+                    let cd = along / (0.5 * rho * speed * speed * PI * d * d / 4.0);
+                    (Some(cd), (nu > 0.0).then(|| speed * d / nu))
+                }
+                _ => (None, None),
+            };
+            ParticleSummary {
+                index: i,
+                shape: p.shape.name().to_string(),
+                motion: p.motion,
+                centre: p.centre,
+                velocity: p.velocity,
+                omega: p.omega,
+                force,
+                torque,
+                drag_coefficient: cd,
+                reynolds: re,
+            }
+        })
+        .collect()
+}
+
+/// The per-step CSVs, appended to in memory and written at the end (root only).
+struct Tables {
+    particles: String,
+    coupling: String,
+}
+
+impl Tables {
+    fn new() -> Tables {
+        Tables {
+            particles: "step,time,particle,x,y,z,u,v,w,omega_x,omega_y,omega_z,fx,fy,fz,tx,ty,tz\n"
+                .into(),
+            coupling: "step,time,dt,uzawa_iterations,uzawa_residual,boundary_points,interior_points,flow_s,dlmfd_s\n".into(),
+        }
+    }
+
+    fn record(&mut self, flow: &Flow, dl: &Dlmfd, st: &DlmfdStats) {
+        let n = dl.particles.len();
+        let last = &dl.series[dl.series.len().saturating_sub(n)..];
+        for (i, p) in dl.particles.iter().enumerate() {
+            let (f, t) = last
+                .iter()
+                .find(|r| r.particle == i)
+                .map_or(([0.0; 3], [0.0; 3]), |r| (r.force, r.torque));
+            let v = |a: &Vec3| format!("{},{},{}", a[0], a[1], a[2]);
+            let _ = writeln!(
+                self.particles,
+                "{},{},{i},{},{},{},{},{}",
+                flow.step,
+                flow.t,
+                v(&p.centre),
+                v(&p.velocity),
+                v(&p.omega),
+                v(&f),
+                v(&t)
+            );
+        }
+        let _ = writeln!(
+            self.coupling,
+            "{},{},{},{},{},{},{},{},{}",
+            flow.step,
+            flow.t,
+            st.flow.dt,
+            st.uzawa.iterations,
+            st.uzawa.residual_final,
+            st.boundary_points,
+            st.interior_points,
+            st.flow_s,
+            st.dlmfd_s
+        );
+    }
+
+    /// Write both on the root; every rank gets the result.
+    fn write(&self, comm: &Comm, particles: &Path, coupling: &Path) -> Result<(), Error> {
+        let mut failure = String::new();
+        if comm.is_root() {
+            for (path, text) in [(particles, &self.particles), (coupling, &self.coupling)] {
+                if let Err(e) = std::fs::write(path, text) {
+                    failure = format!("{}: {e}", path.display());
+                }
+            }
+        }
+        let all = comm.allgatherv(&failure.bytes().map(|b| b as u64).collect::<Vec<_>>());
+        if all.is_empty() {
+            Ok(())
+        } else {
+            let text: String = all.iter().map(|&b| b as u8 as char).collect();
+            Err(IoError::invalid(particles, text).into())
+        }
+    }
+}
+
+/// Run the DLM/FD case `case` (it has `[flow]` and `[dlmfd]`); see the module doc.
+pub fn run_dlmfd(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DlmfdSummary, Error> {
+    let t_start = std::time::Instant::now();
+    let f = case
+        .flow
+        .as_ref()
+        .ok_or_else(|| Error::UnknownCase("the case has no [flow] table".into()))?;
+    if opts.restart.is_some() {
+        return Err(Error::UnknownCase(
+            "--restart: a DLM/FD case cannot be restarted yet (its checkpoints are not written)"
+                .into(),
+        ));
+    }
+    let file = opts.case_path.display().to_string();
+    let setup = build(case, &file)?;
+    let out_dir = super::output_dir(comm, case, opts)?;
+    let name = case.output.name.clone();
+    let mut stages = Stages::default();
+    let (mut flow, mut dl) = stages.time("mesh", || setup.start(comm))?;
+    let mut monitor = Monitor::new(&out_dir, &name);
+    let mut series = (case.output.every > 0).then(|| Series::create(&out_dir, &name));
+    monitor
+        .rows
+        .push(row(comm, &flow, &crate::flow::StepStats::default()));
+    if let Some(s) = series.as_mut() {
+        stages.time("output", || write_snapshot(comm, &flow, s))?;
+    }
+    let title = format!("{name}: kinetic energy");
+    let k = crate::flow::setup::wavenumber(&setup.domain);
+    let particles_csv = out_dir.join(format!("{name}_particles.csv"));
+    let dlmfd_csv = out_dir.join(format!("{name}_dlmfd.csv"));
+    let mut tables = Tables::new();
+    let cap = flow.params.dt_max;
+    let end_time = setup.end_time;
+    let steps = setup.steps;
+    let (mut adapts, mut max_div, mut uzawa_max) = (0, 0.0 as Real, 0);
+    let mut last = DlmfdStats::default();
+    let bar = super::progress_bar(comm, opts.progress, steps, 0);
+    let unfinished = |flow: &Flow| end_time <= 0.0 || flow.t < end_time * (1.0 - 1e-12);
+    while flow.step < steps && unfinished(&flow) {
+        if setup.adapt_every > 0 && dl.steps > 0 && dl.steps % setup.adapt_every == 0 {
+            stages.time("adapt", || {
+                dl.adapt(comm, &mut flow, &setup.adapt, &setup.refine)
+            })?;
+            adapts += 1;
+        }
+        if end_time > 0.0 {
+            flow.params.dt_max = cap.min(end_time - flow.t);
+        }
+        let stepped = stages.time("step", || dl.step(comm, &mut flow));
+        let st = match stepped {
+            Ok(st) => st,
+            Err(e) => {
+                // what was written stays; the tables get the steps that succeeded
+                let _ = write_monitor(comm, &monitor, &title, f, k);
+                let _ = tables.write(comm, &particles_csv, &dlmfd_csv);
+                return Err(e.into());
+            }
+        };
+        flow.params.dt_max = cap;
+        max_div = max_div.max(st.flow.max_divergence);
+        uzawa_max = uzawa_max.max(st.uzawa.iterations);
+        let r = stages.time("monitor", || {
+            tables.record(&flow, &dl, &st);
+            row(comm, &flow, &st.flow)
+        });
+        monitor.rows.push(r);
+        let step = flow.step;
+        if let Some(s) = series.as_mut() {
+            if step % case.output.every as u64 == 0 || step == steps || !unfinished(&flow) {
+                stages.time("output", || write_snapshot(comm, &flow, s))?;
+            }
+        }
+        last = st;
+        if let Some(b) = &bar {
+            b.set_position(step);
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    stages.time("monitor", || write_monitor(comm, &monitor, &title, f, k))?;
+    stages.time("output", || tables.write(comm, &particles_csv, &dlmfd_csv))?;
+    let busy = dl.dlmfd_s + dl.flow_s;
+    Ok(DlmfdSummary {
+        case: file,
+        steps: flow.step,
+        time: flow.t,
+        cells: flow.tree.len(),
+        cells_per_level: flow.tree.cells_per_level(),
+        surface_level: setup.refine.max_level,
+        ranks: comm.size(),
+        threads: rayon::current_num_threads(),
+        particles: summaries(&setup, &dl),
+        uzawa_iterations_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
+        uzawa_iterations_max: uzawa_max,
+        dlmfd_share: if busy > 0.0 { dl.dlmfd_s / busy } else { 0.0 },
+        dlmfd_s: dl.dlmfd_s,
+        flow_s: dl.flow_s,
+        boundary_points: last.boundary_points,
+        interior_points: last.interior_points,
+        kinetic_energy: kinetic_energy(comm, &flow),
+        max_divergence: max_div,
+        adapts,
+        checksum: format!("{:016x}", checksum(comm, &flow)),
+        output_dir: out_dir.display().to_string(),
+        series: series.map(|s| s.index_path().display().to_string()),
+        particles_csv: particles_csv.display().to_string(),
+        dlmfd_csv: dlmfd_csv.display().to_string(),
+        monitor_csv: monitor.csv_path().display().to_string(),
+        plot_png: monitor.png_path().display().to_string(),
+        stages,
+        solver_stages: flow.stages.clone(),
+        wall_s: t_start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The starting mesh of a DLM/FD case (what `octograin check` prints).
+pub fn initial_tree(case: &Case, file: &str) -> Result<crate::octree::Tree, Error> {
+    let s = build(case, file)?;
+    Ok(s.refine.initial_tree(&s.domain, &s.particles))
+}
