@@ -61,6 +61,18 @@ fn demo_case_runs_and_its_drag_is_near_clift() {
     let series = doc["series"].as_str().expect("snapshots requested");
     assert!(Path::new(series).is_file(), "{series}");
     assert!(Path::new(doc["monitor_csv"].as_str().unwrap()).is_file());
+    // the snapshots carry the solid fraction: 0..=1, 1 inside the sphere
+    let last = out.join(format!("dlmfd_demo_{steps:06}.vtkhdf"));
+    let f = hdf5::File::open(&last).unwrap();
+    let solid = f
+        .group("VTKHDF/CellData")
+        .unwrap()
+        .dataset("solid")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    assert!(solid.iter().all(|&x| (0.0..=1.0).contains(&x)));
+    assert!(solid.iter().any(|&x| x == 1.0) && solid.iter().any(|&x| x == 0.0));
     let _ = std::fs::remove_dir_all(&out);
 }
 
@@ -77,4 +89,56 @@ fn check_prints_the_surface_refined_mesh() {
     assert!(ran.status.success());
     let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
     assert_eq!(doc["mesh"]["finest_cell"].as_f64(), Some(0.125));
+}
+
+#[test]
+fn a_cube_turned_in_place_and_a_free_sphere_run_from_a_case_file() {
+    // tests/cases/good/dlmfd_cube_and_sphere.toml: an imposed cube stays where it
+    // is (the coupling does not displace imposed particles); the free sphere
+    // (rho_p = 2 rho_f, g = 1, from rest) falls, but by less than its buoyant
+    // weight alone would take it in t = 0.2: reference exact, the bound
+    // dz <= (1 - rho_f/rho_p) g t^2 / 2 = 0.01 of a body with no fluid resistance
+    // (drag and added mass only slow it).
+    let out = std::env::temp_dir().join(format!("octograin_dlmfd_cube_{}", std::process::id()));
+    let case =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/good/dlmfd_cube_and_sphere.toml");
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["run", "--json", "--no-progress", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .output()
+        .expect("the octograin binary runs");
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let centre = |i: usize| -> Vec<f64> {
+        doc["particles"][i]["centre"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(doc["particles"][0]["shape"], "cube");
+    assert_eq!(centre(0), vec![0.5, 0.5, 0.5]);
+    assert!(doc["particles"][0]["drag_coefficient"].is_null());
+    let dz = 0.6 - centre(1)[2];
+    let t = doc["time"].as_f64().unwrap();
+    assert!((t - 0.2).abs() < 1e-12);
+    let bound = 0.5 * (1.0 - 1.0 / 2.0) * 1.0 * t * t;
+    assert!(dz > 0.0 && dz <= bound, "fell {dz}, bound {bound}");
+    for key in ["force", "torque"] {
+        for i in 0..2 {
+            let v = &doc["particles"][i][key];
+            assert!(v
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|x| x.as_f64().unwrap().is_finite()));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }

@@ -5,7 +5,8 @@
 //! constraint rebuilt), `step` (the coupled step, `Dlmfd::step`: the flow step with
 //! the rigidity constraint as its hook, the forces, Newton–Euler of the free
 //! particles), `monitor` and `output` (VTKHDF of the flow every `output.every`
-//! steps with a `.series` index, as a flow run writes). The run ends at
+//! steps with a `.series` index, as a flow run writes, plus the cells' solid
+//! fraction `solid`). The run ends at
 //! `flow.end_time` (the last step shortened to hit it) or after `run.steps` steps.
 //!
 //! Written besides: `NAME_monitor.csv` / `NAME_energy.png` (the flow monitor),
@@ -18,7 +19,7 @@
 //! the DLM/FD share of the step time. A failed step stops the run with its error;
 //! what was written stays (the CSVs up to the last good step).
 
-use super::flow::{checksum, kinetic_energy, row, write_monitor, write_snapshot};
+use super::flow::{checksum, kinetic_energy, row, write_monitor, write_snapshot_with};
 use super::monitor::Monitor;
 use super::stages::Stages;
 use super::RunOptions;
@@ -144,6 +145,26 @@ impl std::fmt::Display for DlmfdSummary {
         )?;
         writeln!(f, "monitor: {} and {}", self.monitor_csv, self.plot_png)
     }
+}
+
+/// The snapshot of the flow with the solid fraction φ = clamp(½ − s/h, 0, 1) of
+/// each cell (s the signed distance of its centre to the nearest particle surface,
+/// the fraction `motion` integrates the fluid's moments with): ParaView's contour
+/// φ = ½ is the particles' surfaces.
+fn snapshot(comm: &Comm, flow: &Flow, dl: &Dlmfd, series: &mut Series) -> Result<(), Error> {
+    let m = &flow.mesh;
+    let solid: Vec<Real> = (0..m.n_own())
+        .map(|l| {
+            let (x, h) = (m.centre(l), m.h(l));
+            let s = dl
+                .particles
+                .iter()
+                .map(|p| p.signed_distance(x))
+                .fold(Real::INFINITY, Real::min);
+            (0.5 - s / h).clamp(0.0, 1.0)
+        })
+        .collect();
+    write_snapshot_with(comm, flow, series, &[("solid", &solid)])
 }
 
 /// The stream a sphere's C_D refers to: the first inlet side's velocity.
@@ -288,7 +309,7 @@ pub fn run_dlmfd(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DlmfdSum
         .rows
         .push(row(comm, &flow, &crate::flow::StepStats::default()));
     if let Some(s) = series.as_mut() {
-        stages.time("output", || write_snapshot(comm, &flow, s))?;
+        stages.time("output", || snapshot(comm, &flow, &dl, s))?;
     }
     let title = format!("{name}: kinetic energy");
     let k = crate::flow::setup::wavenumber(&setup.domain);
@@ -333,7 +354,7 @@ pub fn run_dlmfd(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DlmfdSum
         let step = flow.step;
         if let Some(s) = series.as_mut() {
             if step % case.output.every as u64 == 0 || step == steps || !unfinished(&flow) {
-                stages.time("output", || write_snapshot(comm, &flow, s))?;
+                stages.time("output", || snapshot(comm, &flow, &dl, s))?;
             }
         }
         last = st;

@@ -140,6 +140,16 @@ pub(super) fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
 }
 
 pub(super) fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), Error> {
+    write_snapshot_with(comm, flow, series, &[])
+}
+
+/// The snapshot with `extra` cell fields (owned cells) after the flow's own.
+pub(super) fn write_snapshot_with(
+    comm: &Comm,
+    flow: &Flow,
+    series: &mut Series,
+    extra: &[(&str, &[Real])],
+) -> Result<(), Error> {
     let n = flow.n_own();
     let lo = flow.mesh.layout.lo;
     let d = flow.tree.domain();
@@ -164,8 +174,11 @@ pub(super) fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> R
             ("v", &flow.u[1][..n]),
             ("w", &flow.u[2][..n]),
             ("p", &flow.p[..n]),
-            ("speed", &speed),
-        ],
+            ("speed", &speed[..]),
+        ]
+        .into_iter()
+        .chain(extra.iter().copied())
+        .collect::<Vec<_>>(),
     )?;
     series.record(comm, flow.step, flow.t)?;
     Ok(())

@@ -35,4 +35,17 @@ mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate ten-cate-e4 --quick -
 echo "validate ten-cate-e4 --quick, 1 rank vs 2 ranks:"; paste "$tmp/s1.txt" "$tmp/s2.txt"
 grep -q "^ranks holding the sphere 2.0 " "$tmp/s2.txt" || { echo "FAIL: the sphere does not straddle the two ranks"; exit 1; }
 diff <(grep -v "^ranks" "$tmp/s1.txt") <(grep -v "^ranks" "$tmp/s2.txt") || { echo "FAIL: the settling sphere differs between 1 and 2 ranks"; exit 1; }
+# A DLM/FD case file through `octograin run` (an imposed cube and a free sphere,
+# tests/cases/good/dlmfd_cube_and_sphere.toml, 5 steps): the same velocity checksum
+# and particle centres on 1 and 2 ranks.
+runsum() { python3 -c 'import sys, json
+d = json.load(sys.stdin)
+print(d["checksum"], d["steps"], d["cells"])
+for p in d["particles"]:
+    print(p["index"], repr(p["centre"]), repr(p["force"]))'; }
+CASE=tests/cases/good/dlmfd_cube_and_sphere.toml
+"$BIN" run "$CASE" --json --no-progress --out "$tmp/r1" | runsum > "$tmp/r1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run "$CASE" --json --no-progress --out "$tmp/r2" | runsum > "$tmp/r2.txt"
+echo "run $CASE, 1 rank vs 2 ranks:"; paste "$tmp/r1.txt" "$tmp/r2.txt"
+diff "$tmp/r1.txt" "$tmp/r2.txt" || { echo "FAIL: the DLM/FD run differs between 1 and 2 ranks"; exit 1; }
 echo "dlmfd_ranks: ok"
