@@ -142,3 +142,55 @@ fn a_cube_turned_in_place_and_a_free_sphere_run_from_a_case_file() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The parts of a setup a run depends on, as text (bit-exact: `{:?}` prints the
+/// shortest representation that reads back to the same f64).
+fn fingerprint(s: &octograin::dlmfd::setup::Setup) -> String {
+    let particles: Vec<String> = s
+        .particles
+        .iter()
+        .map(|p| {
+            format!(
+                "{} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+                p.shape.name(),
+                p.radius,
+                p.density,
+                p.centre,
+                p.orientation,
+                p.velocity,
+                p.omega,
+                p.motion
+            )
+        })
+        .collect();
+    format!(
+        "{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{} {} {}",
+        s.domain,
+        s.fluid,
+        s.bc,
+        s.flow,
+        s.params,
+        s.refine,
+        s.adapt,
+        particles,
+        s.adapt_every,
+        s.end_time,
+        s.steps
+    )
+}
+
+#[test]
+fn the_demo_file_is_the_setup_of_validate_sphere_re20_8() {
+    // reference: exact — `validate sphere-re20-8` builds its run from
+    // cases/dlmfd_sphere_re20.toml (the Gerris box at 8 cells/D); the demo file
+    // describes the same run, but for its end time (6 against 30 D/U)
+    use octograin::dlmfd::sphere::{SphereBox, SphereRun};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/dlmfd_demo.toml");
+    let case = octograin::case::load(&path).unwrap();
+    let mut demo = octograin::dlmfd::setup::build(&case, "demo").unwrap();
+    let validate = SphereRun::new(20.0, 8, SphereBox::Gerris).unwrap().setup;
+    assert_eq!((demo.end_time, validate.end_time), (6.0, 30.0));
+    demo.end_time = validate.end_time;
+    demo.fluid.end_time = validate.fluid.end_time;
+    assert_eq!(fingerprint(&demo), fingerprint(&validate));
+}

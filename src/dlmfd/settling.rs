@@ -17,8 +17,8 @@
 //!
 //! The setup is the case file `cases/dlmfd_ten_cate_eN.toml` (built in with
 //! `include_str!`) with `mesh.max_level` set to the asked surface level; the run
-//! checks that the file still describes ten Cate's experiment (ρ_f, μ_f, d, ρ_p
-//! of the table below) before it starts.
+//! checks that the file still describes ten Cate's experiment (ρ_f, μ_f, d, ρ_p,
+//! g and the release height of the constants below) before it starts.
 
 use super::setup::{from_text, Setup};
 use super::DlmfdError;
@@ -100,11 +100,14 @@ impl SettlingRun {
         let ok = setup.particles.len() == 1
             && same(setup.params.rho_f, rho_f)
             && same(setup.flow.nu, mu_f / rho_f)
-            && p.is_some_and(|p| same(2.0 * p.radius, D) && same(p.density, RHO_P))
+            && p.is_some_and(|p| {
+                same(2.0 * p.radius, D) && same(p.density, RHO_P) && same(p.centre[2], Z0)
+            })
             && same(-setup.params.gravity[2], G);
         if !ok {
             return Err(DlmfdError::Param {
-                what: "the ten Cate case file's rho_f, nu, d, rho_p or g (case index)",
+                what:
+                    "the ten Cate case file's rho_f, nu, d, rho_p, release height or g (case index)",
                 value: case as Real,
                 allowed: "those of ten Cate's table (settling::TEN_CATE, VALIDATION.md §2)",
             });
