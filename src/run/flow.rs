@@ -125,7 +125,7 @@ fn reference(f: &FlowSpec, k: Real, times: &[Real]) -> Option<(&'static str, Vec
     ))
 }
 
-fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
+pub(super) fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
     Row {
         step: flow.step,
         time: flow.t,
@@ -139,7 +139,17 @@ fn row(comm: &Comm, flow: &Flow, st: &StepStats) -> Row {
     }
 }
 
-fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), Error> {
+pub(super) fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), Error> {
+    write_snapshot_with(comm, flow, series, &[])
+}
+
+/// The snapshot with `extra` cell fields (owned cells) after the flow's own.
+pub(super) fn write_snapshot_with(
+    comm: &Comm,
+    flow: &Flow,
+    series: &mut Series,
+    extra: &[(&str, &[Real])],
+) -> Result<(), Error> {
     let n = flow.n_own();
     let lo = flow.mesh.layout.lo;
     let d = flow.tree.domain();
@@ -164,15 +174,18 @@ fn write_snapshot(comm: &Comm, flow: &Flow, series: &mut Series) -> Result<(), E
             ("v", &flow.u[1][..n]),
             ("w", &flow.u[2][..n]),
             ("p", &flow.p[..n]),
-            ("speed", &speed),
-        ],
+            ("speed", &speed[..]),
+        ]
+        .into_iter()
+        .chain(extra.iter().copied())
+        .collect::<Vec<_>>(),
     )?;
     series.record(comm, flow.step, flow.t)?;
     Ok(())
 }
 
 /// The monitor written on the root; every rank gets its result.
-fn write_monitor(
+pub(super) fn write_monitor(
     comm: &Comm,
     monitor: &Monitor,
     title: &str,

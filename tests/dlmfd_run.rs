@@ -1,0 +1,196 @@
+//! `octograin run` on a DLM/FD case file (`cases/dlmfd_demo.toml`: a fixed sphere at
+//! Re 20 in the Gerris deck's box, 8 cells per diameter, to t = 6 D/U).
+//!
+//! Reference: Clift, Grace & Weber 1978 (VALIDATION.md §1), C_D(20) = 2.715, with
+//! the gate `dlmfd::validate` states for this box and resolution (`validate
+//! sphere-re20 --quick`: 10 % on 8 cells/D, a mesh too coarse to be accurate; the
+//! 2 % gate is the wide-box study's). The run must also write what a flow run
+//! writes (VTKHDF series, monitor) and the per-particle force series, and report
+//! the Uzawa iterations per step and the DLM/FD share of the step time.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Clift, Grace & Weber's correlation for Re ≤ 20 (VALIDATION.md §1).
+fn clift_low(re: f64) -> f64 {
+    24.0 / re * (1.0 + 0.1315 * re.powf(0.82 - 0.05 * re.log10()))
+}
+
+#[test]
+fn demo_case_runs_and_its_drag_is_near_clift() {
+    let out = std::env::temp_dir().join(format!("octograin_dlmfd_demo_{}", std::process::id()));
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/dlmfd_demo.toml");
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["run", "--json", "--no-progress", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .output()
+        .expect("the octograin binary runs");
+    let stderr = String::from_utf8_lossy(&ran.stderr);
+    assert!(ran.status.success(), "run failed:\n{stderr}");
+    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).expect("JSON summary");
+    let p = &doc["particles"][0];
+    let cd = p["drag_coefficient"]
+        .as_f64()
+        .expect("a sphere in a stream has a C_D");
+    let re = p["reynolds"].as_f64().unwrap();
+    assert!((re - 20.0).abs() < 1e-9, "Re = U d / nu = {re}");
+    let reference = clift_low(re);
+    assert!(
+        (reference - 2.715).abs() < 1e-3,
+        "VALIDATION.md's [D] value"
+    );
+    assert!(
+        cd.is_finite() && (cd - reference).abs() <= 0.10 * reference,
+        "C_D {cd} against Clift {reference}"
+    );
+    // the figures the issue asks for
+    let uzawa = doc["uzawa_iterations_per_step"].as_f64().unwrap();
+    let share = doc["dlmfd_share"].as_f64().unwrap();
+    assert!(uzawa > 0.0, "uzawa iterations per step {uzawa}");
+    assert!(share > 0.0 && share < 1.0, "DLM/FD share {share}");
+    let steps = doc["steps"].as_u64().unwrap();
+    assert!((doc["time"].as_f64().unwrap() - 6.0).abs() < 1e-9);
+    // one row per step and particle, as many as the steps
+    let csv = std::fs::read_to_string(doc["particles_csv"].as_str().unwrap()).unwrap();
+    assert_eq!(
+        csv.lines().count() as u64,
+        steps + 1,
+        "header + one row per step"
+    );
+    let series = doc["series"].as_str().expect("snapshots requested");
+    assert!(Path::new(series).is_file(), "{series}");
+    assert!(Path::new(doc["monitor_csv"].as_str().unwrap()).is_file());
+    // the snapshots carry the solid fraction: 0..=1, 1 inside the sphere
+    let last = out.join(format!("dlmfd_demo_{steps:06}.vtkhdf"));
+    let f = hdf5::File::open(&last).unwrap();
+    let solid = f
+        .group("VTKHDF/CellData")
+        .unwrap()
+        .dataset("solid")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    assert!(solid.iter().all(|&x| (0.0..=1.0).contains(&x)));
+    assert!(solid.iter().any(|&x| x == 1.0) && solid.iter().any(|&x| x == 0.0));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn check_prints_the_surface_refined_mesh() {
+    // the starting mesh of a DLM/FD case is refined to the sphere's surface: its
+    // finest cell is D / 8 (8 cells per diameter, D = 1)
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/dlmfd_demo.toml");
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["check", "--json"])
+        .arg(&case)
+        .output()
+        .unwrap();
+    assert!(ran.status.success());
+    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
+    assert_eq!(doc["mesh"]["finest_cell"].as_f64(), Some(0.125));
+}
+
+#[test]
+fn a_cube_turned_in_place_and_a_free_sphere_run_from_a_case_file() {
+    // tests/cases/good/dlmfd_cube_and_sphere.toml: an imposed cube stays where it
+    // is (the coupling does not displace imposed particles); the free sphere
+    // (rho_p = 2 rho_f, g = 1, from rest) falls, but by less than its buoyant
+    // weight alone would take it in t = 0.2: reference exact, the bound
+    // dz <= (1 - rho_f/rho_p) g t^2 / 2 = 0.01 of a body with no fluid resistance
+    // (drag and added mass only slow it).
+    let out = std::env::temp_dir().join(format!("octograin_dlmfd_cube_{}", std::process::id()));
+    let case =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/good/dlmfd_cube_and_sphere.toml");
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["run", "--json", "--no-progress", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .output()
+        .expect("the octograin binary runs");
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let centre = |i: usize| -> Vec<f64> {
+        doc["particles"][i]["centre"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(doc["particles"][0]["shape"], "cube");
+    assert_eq!(centre(0), vec![0.5, 0.5, 0.5]);
+    assert!(doc["particles"][0]["drag_coefficient"].is_null());
+    let dz = 0.6 - centre(1)[2];
+    let t = doc["time"].as_f64().unwrap();
+    assert!((t - 0.2).abs() < 1e-12);
+    let bound = 0.5 * (1.0 - 1.0 / 2.0) * 1.0 * t * t;
+    assert!(dz > 0.0 && dz <= bound, "fell {dz}, bound {bound}");
+    for key in ["force", "torque"] {
+        for i in 0..2 {
+            let v = &doc["particles"][i][key];
+            assert!(v
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|x| x.as_f64().unwrap().is_finite()));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The parts of a setup a run depends on, as text (bit-exact: `{:?}` prints the
+/// shortest representation that reads back to the same f64).
+fn fingerprint(s: &octograin::dlmfd::setup::Setup) -> String {
+    let particles: Vec<String> = s
+        .particles
+        .iter()
+        .map(|p| {
+            format!(
+                "{} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+                p.shape.name(),
+                p.radius,
+                p.density,
+                p.centre,
+                p.orientation,
+                p.velocity,
+                p.omega,
+                p.motion
+            )
+        })
+        .collect();
+    format!(
+        "{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{} {} {}",
+        s.domain,
+        s.fluid,
+        s.bc,
+        s.flow,
+        s.params,
+        s.refine,
+        s.adapt,
+        particles,
+        s.adapt_every,
+        s.end_time,
+        s.steps
+    )
+}
+
+#[test]
+fn the_demo_file_is_the_setup_of_validate_sphere_re20_8() {
+    // reference: exact — `validate sphere-re20-8` builds its run from
+    // cases/dlmfd_sphere_re20.toml (the Gerris box at 8 cells/D); the demo file
+    // describes the same run, but for its end time (6 against 30 D/U)
+    use octograin::dlmfd::sphere::{SphereBox, SphereRun};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/dlmfd_demo.toml");
+    let case = octograin::case::load(&path).unwrap();
+    let mut demo = octograin::dlmfd::setup::build(&case, "demo").unwrap();
+    let validate = SphereRun::new(20.0, 8, SphereBox::Gerris).unwrap().setup;
+    assert_eq!((demo.end_time, validate.end_time), (6.0, 30.0));
+    demo.end_time = validate.end_time;
+    demo.fluid.end_time = validate.fluid.end_time;
+    assert_eq!(fingerprint(&demo), fingerprint(&validate));
+}
