@@ -170,6 +170,12 @@ impl Dem {
         } = setup;
         let pair_law = params.pair.resolve("pair contact law")?;
         let wall_law = params.wall.resolve("wall contact law")?;
+        if let Some(s) = shapes.iter().find(|s| s.spheroid_axes().is_some()) {
+            return Err(DemError::Unsupported(format!(
+                "DEM grains of shape '{}': the DEM contact laws handle spheres and polyhedra; spheroids are DLM/FD-only",
+                s.name()
+            )));
+        }
         let composites = shapes.iter().any(|s| s.parts().len() > 1);
         if composites
             && matches!(

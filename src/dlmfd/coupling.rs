@@ -539,10 +539,9 @@ pub fn check_particles(
                 if p.shape.is_sphere() {
                     return true;
                 }
-                p.surface_triangles()
-                    .iter()
-                    .flatten()
-                    .any(|v| dir * (v[a] - wall) > 0.0)
+                let mut n = [0.0; 3];
+                n[a] = dir;
+                dir * (p.support_point(n)[a] - wall) > 0.0
             };
             if (out_lo && really_out(lo[a], -1.0)) || (out_hi && really_out(hi[a], 1.0)) {
                 return Err(DlmfdError::Outside {

@@ -152,18 +152,15 @@ pub fn contact_walls(flow: &Flow) -> Vec<(Vec3, Vec3)> {
     out
 }
 
-/// Gap between a particle and a plane (point `x0`, inward normal `n`): the
-/// sphere's exact one, the lowest vertex's for a polyhedron.
+/// Gap between a particle and a plane (point `x0`, inward normal `n`): that of
+/// the particle's point farthest along −n (exact for spheres and spheroids, the
+/// lowest vertex of a polyhedron).
 fn gap(p: &Particle, (x0, n): (Vec3, Vec3)) -> Real {
     let dist = |x: Vec3| (0..3).map(|a| (x[a] - x0[a]) * n[a]).sum::<Real>();
     if p.shape.is_sphere() {
         return dist(p.centre) - p.radius;
     }
-    p.surface_triangles()
-        .iter()
-        .flatten()
-        .map(|v| dist(*v))
-        .fold(Real::INFINITY, Real::min)
+    dist(p.support_point(n.map(|v| -v)))
 }
 
 /// Advance the free particles by `dt` under the step's multiplier force and torque.
@@ -241,18 +238,8 @@ pub fn advance_free(
                             fc[a] += fn_ * n[a];
                         }
                         if !p.shape.is_sphere() {
-                            // the force acts at the deepest vertex
-                            let lowest = p
-                                .surface_triangles()
-                                .iter()
-                                .flatten()
-                                .copied()
-                                .min_by(|a, b| {
-                                    let da: Real = (0..3).map(|c| (a[c] - w.0[c]) * n[c]).sum();
-                                    let db: Real = (0..3).map(|c| (b[c] - w.0[c]) * n[c]).sum();
-                                    da.total_cmp(&db)
-                                })
-                                .unwrap_or(p.centre);
+                            // the force acts at the deepest point (vertex)
+                            let lowest = p.support_point(n.map(|v| -v));
                             let arm =
                                 cross(sub(lowest, p.centre), [fn_ * n[0], fn_ * n[1], fn_ * n[2]]);
                             for a in 0..3 {

@@ -5,13 +5,17 @@
 //! The rigid velocity field is u(x) = U + ω × (x − X) (seed eq. 4). The inertia is
 //! diagonal in the shape's principal body frame; in the world frame it is
 //! I = R diag(I₁, I₂, I₃) Rᵀ. Point queries (signed distance, containment) are
-//! analytic for spheres and go through parry3d's `PointQuery` for polyhedra.
+//! analytic for spheres and spheroids (`crate::shape::spheroid`, exact distance
+//! in the body frame x_b = Rᵀ(x − X)) and go through parry3d's `PointQuery` for
+//! polyhedra. Overlap tests are GJK on support maps (parry), the spheroid's being
+//! the exact M d/√(dᵀ M d), M = diag(a², b², b²).
 
 use super::DlmfdError;
 use crate::math::{Real, Vec3};
 use crate::shape::Shape;
 use nalgebra::{Isometry3, Point3, Quaternion, UnitQuaternion, Vector3};
 use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{Ball, SupportMap};
 
 /// How a particle moves.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -69,6 +73,13 @@ impl Particle {
                 what: "sphere radius",
                 value: self.radius,
             });
+        }
+        if let Some((a, b)) = self.shape.spheroid_axes() {
+            for (what, value) in [("spheroid semi-axis a", a), ("spheroid semi-axis b", b)] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(DlmfdError::Size { index, what, value });
+                }
+            }
         }
         let q = self.orientation;
         let norm = q.iter().map(|v| v * v).sum::<Real>().sqrt();
@@ -133,6 +144,9 @@ impl Particle {
         if self.shape.is_sphere() {
             return norm(sub(x, self.centre)) - self.radius;
         }
+        if let Some((a, b)) = self.shape.spheroid_axes() {
+            return crate::shape::spheroid::signed_distance(a, b, self.to_body(x));
+        }
         let pose = self.pose();
         let p = Point3::new(x[0], x[1], x[2]);
         let mut best = Real::INFINITY;
@@ -146,8 +160,44 @@ impl Particle {
         best
     }
 
+    /// `x` in the body frame, Rᵀ(x − X).
+    pub fn to_body(&self, x: Vec3) -> Vec3 {
+        let v = self
+            .rotation()
+            .inverse_transform_vector(&Vector3::from(sub(x, self.centre)));
+        [v.x, v.y, v.z]
+    }
+
+    /// The world point of the particle farthest along `dir` (a support point):
+    /// exact for spheres and spheroids, the farthest vertex for polyhedra.
+    pub fn support_point(&self, dir: Vec3) -> Vec3 {
+        if self.shape.is_sphere() {
+            let l = norm(dir).max(Real::MIN_POSITIVE);
+            return std::array::from_fn(|k| self.centre[k] + self.radius * dir[k] / l);
+        }
+        if let Some((a, b)) = self.shape.spheroid_axes() {
+            let r = self.rotation();
+            let db = r.inverse_transform_vector(&Vector3::from(dir));
+            let s = crate::shape::spheroid::support(a, b, [db.x, db.y, db.z]);
+            let w = r * Vector3::from(s);
+            return [
+                self.centre[0] + w.x,
+                self.centre[1] + w.y,
+                self.centre[2] + w.z,
+            ];
+        }
+        let along = |v: &Vec3| (0..3).map(|k| v[k] * dir[k]).sum::<Real>();
+        self.surface_triangles()
+            .iter()
+            .flatten()
+            .copied()
+            .max_by(|u, v| along(u).total_cmp(&along(v)))
+            .unwrap_or(self.centre)
+    }
+
     /// Whether `self` and `other` overlap (touching counts as apart), through
-    /// parry's intersection test on each pair of convex parts (balls for spheres).
+    /// parry's GJK intersection test on each pair of convex parts (balls for
+    /// spheres, the exact support map for spheroids).
     pub fn overlaps(&self, other: &Particle) -> bool {
         let d = norm(sub(self.centre, other.centre));
         if d >= self.bounding_radius() + other.bounding_radius() {
@@ -156,30 +206,38 @@ impl Particle {
         if self.shape.is_sphere() && other.shape.is_sphere() {
             return d < self.radius + other.radius;
         }
-        let parts = |p: &Particle| -> Vec<(Isometry3<Real>, Box<dyn parry3d_f64::shape::Shape>)> {
-            if p.shape.is_sphere() {
-                vec![(p.pose(), Box::new(parry3d_f64::shape::Ball::new(p.radius)))]
-            } else {
-                p.shape
-                    .parts()
-                    .iter()
-                    .map(|q| {
-                        let b: Box<dyn parry3d_f64::shape::Shape> = Box::new(q.hull.clone());
-                        (p.pose() * q.pose, b)
-                    })
-                    .collect()
-            }
-        };
-        let (a, b) = (parts(self), parts(other));
+        let (a, b) = (self.convex_parts(), other.convex_parts());
         a.iter().any(|(ma, sa)| {
             b.iter().any(|(mb, sb)| {
-                parry3d_f64::query::intersection_test(ma, sa.as_ref(), mb, sb.as_ref())
-                    .unwrap_or(true)
+                parry3d_f64::query::details::intersection_test_support_map_support_map(
+                    &ma.inv_mul(mb),
+                    sa.as_ref(),
+                    sb.as_ref(),
+                )
             })
         })
     }
 
-    /// World-frame surface triangles of a polyhedral particle (empty for spheres).
+    /// The convex pieces as support maps with their world poses.
+    fn convex_parts(&self) -> Vec<(Isometry3<Real>, Box<dyn SupportMap>)> {
+        if self.shape.is_sphere() {
+            return vec![(self.pose(), Box::new(Ball::new(self.radius)))];
+        }
+        if let Some((a, b)) = self.shape.spheroid_axes() {
+            return vec![(self.pose(), Box::new(SpheroidMap { a, b }))];
+        }
+        self.shape
+            .parts()
+            .iter()
+            .map(|q| {
+                let b: Box<dyn SupportMap> = Box::new(q.hull.clone());
+                (self.pose() * q.pose, b)
+            })
+            .collect()
+    }
+
+    /// World-frame surface triangles of a polyhedral particle (empty for spheres and
+    /// spheroids).
     pub fn surface_triangles(&self) -> Vec<[Vec3; 3]> {
         let pose = self.pose();
         let mut out = Vec::new();
@@ -195,6 +253,19 @@ impl Particle {
             }
         }
         out
+    }
+}
+
+/// A spheroid as a parry support map (for GJK).
+struct SpheroidMap {
+    a: Real,
+    b: Real,
+}
+
+impl SupportMap for SpheroidMap {
+    fn local_support_point(&self, dir: &Vector3<Real>) -> Point3<Real> {
+        let s = crate::shape::spheroid::support(self.a, self.b, [dir.x, dir.y, dir.z]);
+        Point3::new(s[0], s[1], s[2])
     }
 }
 
@@ -241,6 +312,30 @@ mod tests {
         let d = p.signed_distance([1.0, 0.0, 0.0]);
         assert!((d - (1.0 - 0.5 * 2f64.sqrt())).abs() < 1e-12, "{d}");
         assert!((p.signed_distance([0.0; 3]) + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn turned_spheroid_distance_support_and_overlap() {
+        // reference: exact geometry of the spheroid a = 2, b = 1 turned 90° about z
+        // (its axis along world y) and centred at (1, 1, 0)
+        let mut p = Particle::sphere(1.0, 1.0, [1.0, 1.0, 0.0], Motion::Fixed);
+        p.shape = Shape::spheroid(2.0, 1.0).unwrap();
+        let h = (std::f64::consts::PI / 4.0).sin_cos();
+        p.orientation = [h.1, 0.0, 0.0, h.0];
+        assert!((p.signed_distance([1.0, 4.0, 0.0]) - 1.0).abs() < 1e-12);
+        assert!((p.signed_distance([3.0, 1.0, 0.0]) - 1.0).abs() < 1e-12);
+        assert!((p.signed_distance([1.0, 1.0, 0.0]) + 1.0).abs() < 1e-12);
+        let s = p.support_point([0.0, -1.0, 0.0]);
+        assert!(
+            (s[1] + 1.0).abs() < 1e-12 && (s[0] - 1.0).abs() < 1e-12,
+            "{s:?}"
+        );
+        // a unit sphere 3.05 above the centre along the axis: 0.05 apart; at 2.95: overlap
+        let q = |y: Real| Particle::sphere(2.0, 1.0, [1.0, 1.0 + y, 0.0], Motion::Fixed);
+        assert!(!p.overlaps(&q(3.05)) && p.overlaps(&q(2.95)));
+        // across the axis: b + 1 = 2
+        let r = |x: Real| Particle::sphere(2.0, 1.0, [1.0 + x, 1.0, 0.0], Motion::Fixed);
+        assert!(!p.overlaps(&r(2.05)) && p.overlaps(&r(1.95)));
     }
 
     #[test]

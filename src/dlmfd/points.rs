@@ -3,7 +3,9 @@
 //! 2011 §2.3 use α ≈ 1).
 //!
 //! Spheres: a Fibonacci (golden-angle) spiral of N = ⌈4πR²/(αh)²⌉ points, whose
-//! spacing is uniform to a few per cent. Polyhedra: each hull triangle sampled on a
+//! spacing is uniform to a few per cent. Spheroids: the same spiral with the axial
+//! coordinate mapped to equal areas (`crate::shape::spheroid::surface_points`),
+//! N = ⌈A/(αh)²⌉ with A the exact area, turned to the world frame. Polyhedra: each hull triangle sampled on a
 //! barycentric grid of n = ⌈longest edge/(αh)⌉ divisions; points that fall inside
 //! another part of a composite (a glued internal face) are dropped.
 
@@ -33,6 +35,19 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
                 let c = p.centre;
                 SurfacePoint {
                     x: [c[0] + r * s * a.cos(), c[1] + r * s * a.sin(), c[2] + r * z],
+                    particle: index,
+                }
+            })
+            .collect();
+    }
+    if let Some((a, b)) = p.shape.spheroid_axes() {
+        let q = p.orientation;
+        return crate::shape::spheroid::surface_points(a, b, spacing)
+            .into_iter()
+            .map(|v| {
+                let w = crate::dem::particles::rotate(q, v);
+                SurfacePoint {
+                    x: std::array::from_fn(|d| p.centre[d] + w[d]),
                     particle: index,
                 }
             })
@@ -82,6 +97,21 @@ mod tests {
         }
         let mean = (std::f64::consts::PI / pts.len() as Real).sqrt();
         assert!((mean - 1.0 / 16.0).abs() < 1e-3 / 16.0 * 16.0, "{mean}");
+    }
+
+    #[test]
+    fn turned_spheroid_points_lie_on_its_surface() {
+        // reference: exact geometry; N = ⌈A/spacing²⌉ with A the exact area
+        let mut p = Particle::sphere(1.0, 1.0, [0.3, -0.2, 0.1], Motion::Fixed);
+        p.shape = crate::shape::Shape::spheroid(0.6, 0.3).unwrap();
+        let h = (0.4f64).sin_cos();
+        p.orientation = [h.1, h.0 * 0.6, 0.0, h.0 * 0.8];
+        let pts = surface_points(&p, 2, 0.05);
+        let area = crate::shape::spheroid::surface_area(0.6, 0.3);
+        assert_eq!(pts.len(), (area / 0.0025).ceil() as usize);
+        for s in &pts {
+            assert!(p.signed_distance(s.x).abs() < 1e-12 && s.particle == 2);
+        }
     }
 
     #[test]

@@ -33,6 +33,10 @@ pub enum Shape {
         /// quaternion `[w, x, y, z]`: x_given − com = R(frame) x_body.
         frame: [Real; 4],
     },
+    /// A spheroid x²/a² + (y² + z²)/b² = 1: semi-axis `a` along body x (its axis
+    /// of symmetry), `b` along y and z. Analytic queries in `super::spheroid`; DLM/FD
+    /// only (the DEM contact laws do not handle it).
+    Spheroid { a: Real, b: Real },
 }
 
 impl Shape {
@@ -54,6 +58,21 @@ impl Shape {
             ]);
         }
         Shape::convex("cube", &pts)
+    }
+
+    /// A spheroid of semi-axis `a` along body x and `b` along y and z.
+    pub fn spheroid(a: Real, b: Real) -> Result<Shape, ShapeError> {
+        positive("spheroid", "semi-axis a", a)?;
+        positive("spheroid", "semi-axis b", b)?;
+        Ok(Shape::Spheroid { a, b })
+    }
+
+    /// The semi-axes (a along body x, b across) of a spheroid.
+    pub fn spheroid_axes(&self) -> Option<(Real, Real)> {
+        match self {
+            Shape::Spheroid { a, b } => Some((*a, *b)),
+            _ => None,
+        }
     }
 
     /// A regular tetrahedron of edge `edge`.
@@ -135,6 +154,7 @@ impl Shape {
         match self {
             Shape::Sphere => 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
             Shape::Polyhedral { volume, .. } => *volume,
+            Shape::Spheroid { a, b } => super::spheroid::volume(*a, *b),
         }
     }
 
@@ -149,6 +169,9 @@ impl Shape {
                 inertia_per_density: i,
                 ..
             } => [rho * i[0], rho * i[1], rho * i[2]],
+            Shape::Spheroid { a, b } => {
+                super::spheroid::inertia_per_density(*a, *b).map(|i| rho * i)
+            }
         }
     }
 
@@ -159,13 +182,14 @@ impl Shape {
             Shape::Polyhedral {
                 bounding_radius, ..
             } => *bounding_radius,
+            Shape::Spheroid { a, b } => a.max(*b),
         }
     }
 
     /// The body (principal) frame in the frame the shape was given in.
     pub fn frame(&self) -> [Real; 4] {
         match self {
-            Shape::Sphere => [1.0, 0.0, 0.0, 0.0],
+            Shape::Sphere | Shape::Spheroid { .. } => [1.0, 0.0, 0.0, 0.0],
             Shape::Polyhedral { frame, .. } => *frame,
         }
     }
@@ -174,13 +198,14 @@ impl Shape {
         match self {
             Shape::Sphere => "sphere",
             Shape::Polyhedral { name, .. } => name,
+            Shape::Spheroid { .. } => "spheroid",
         }
     }
 
-    /// The convex parts (empty for a sphere).
+    /// The convex parts (empty for a sphere and a spheroid).
     pub fn parts(&self) -> &[Part] {
         match self {
-            Shape::Sphere => &[],
+            Shape::Sphere | Shape::Spheroid { .. } => &[],
             Shape::Polyhedral { parts, .. } => parts,
         }
     }
@@ -250,6 +275,29 @@ mod tests {
         assert!((i[0] - 1.0 / 3.0).abs() < 1e-12, "{i:?}");
         assert!((i[1] - 5.0 / 6.0).abs() < 1e-12 && (i[2] - 5.0 / 6.0).abs() < 1e-12);
         assert!((s.bounding_radius(0.0) - (1.0f64 + 0.25 + 0.25).sqrt()).abs() < 1e-12);
+    }
+
+    /// Exact: a homogeneous spheroid has V = 4/3 π a b², I_x = 2/5 m b²,
+    /// I_y = I_z = 1/5 m (a² + b²); a = b is the sphere's 2/5 m R².
+    #[test]
+    fn spheroid_mass_properties_are_exact() {
+        let (a, b, rho) = (2.0, 0.5, 3.0);
+        let s = Shape::spheroid(a, b).unwrap();
+        let v = 4.0 / 3.0 * std::f64::consts::PI * a * b * b;
+        assert!((s.volume(0.0) - v).abs() < 1e-14 * v);
+        let m = rho * v;
+        let i = s.inertia(0.0, rho);
+        assert!((i[0] - 0.4 * m * b * b).abs() < 1e-12 * i[0]);
+        assert!((i[1] - 0.2 * m * (a * a + b * b)).abs() < 1e-12 * i[1] && i[1] == i[2]);
+        assert_eq!(s.bounding_radius(0.0), 2.0);
+        let r = Shape::spheroid(1.5, 1.5).unwrap();
+        let sphere = Shape::Sphere;
+        let (ir, is) = (r.inertia(0.0, rho), sphere.inertia(1.5, rho));
+        assert!((0..3).all(|k| (ir[k] - is[k]).abs() < 1e-12 * is[k]));
+        assert!(matches!(
+            Shape::spheroid(1.0, -1.0),
+            Err(ShapeError::NonPositive { .. })
+        ));
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! Grain shapes: spheres, convex polyhedra and glued-convex composites (non-convex
-//! grains), with their volume, principal moments of inertia and bounding radius.
+//! Grain shapes: spheres, spheroids (DLM/FD only), convex polyhedra and glued-convex
+//! composites (non-convex grains), with their volume, principal moments of inertia
+//! and bounding radius.
 //!
 //! Every non-spherical shape is stored in its *body frame*: the centre of mass at the
 //! origin and the axes along the principal axes of inertia, so that the rigid-body
@@ -8,6 +9,7 @@
 
 mod build;
 mod error;
+pub mod spheroid;
 
 pub use build::{Part, Shape};
 pub use error::ShapeError;
