@@ -75,4 +75,6 @@ pub enum DlmfdError {
     Flow(#[from] crate::flow::FlowError),
     #[error(transparent)]
     Domain(#[from] crate::octree::DomainError),
+    #[error(transparent)]
+    Shape(#[from] crate::shape::ShapeError),
 }

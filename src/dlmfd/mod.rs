@@ -60,7 +60,8 @@
 //! `stencil` (the operator B and its transpose), `uzawa` (the constraint solve),
 //! `refine` (surface-following levels), `coupling` (the step and the forces),
 //! `motion` (Newton–Euler of free particles, wall contacts), `sphere` and
-//! `settling` (the fixed-sphere and ten Cate validations).
+//! `settling` (the fixed-sphere and ten Cate validations), `spheroid` (Oberbeck's
+//! Stokes drag of a prolate spheroid).
 
 pub mod coupling;
 pub mod cubic;
@@ -71,6 +72,7 @@ pub mod points;
 pub mod refine;
 pub mod settling;
 pub mod sphere;
+pub mod spheroid;
 pub mod stencil;
 pub mod uzawa;
 pub mod validate;

@@ -41,6 +41,10 @@ pub const CASES: &[(&str, &str)] = &[
     ("cubic-array-4", "the cubic array on surface level 4 only (6-10 cells per D)"),
     ("cubic-array-5", "the cubic array on surface level 5 only (12-20 cells per D)"),
     ("cubic-array-6", "the cubic array on surface level 6 only (24-40 cells per D)"),
+    ("spheroid-stokes", "DLM/FD Stokes drag of a fixed 2:1 prolate spheroid, along the flow and broadside, in periodic boxes L = 1 and 2 (Hasimoto term out), h = 1/16, 1/24, 1/32: K against Oberbeck's exact, the ratio to the equal-volume sphere on the same mesh within 3 % on the finest"),
+    ("spheroid-stokes-16", "the spheroid Stokes drag at h = 1/16 only (6 cells per minor axis)"),
+    ("spheroid-stokes-24", "the spheroid Stokes drag at h = 1/24 only (9 cells per minor axis)"),
+    ("spheroid-stokes-32", "the spheroid Stokes drag at h = 1/32 only (12 cells per minor axis)"),
     ("ten-cate-e1", "DLM/FD settling sphere in a closed box, ten Cate et al. 2002 E1 (Re 1.5), 6/12/24 cells per D: u_max within 3 % on the finest; trajectory to rest (CSV + PNG with --out)"),
     ("ten-cate-e2", "DLM/FD settling sphere, ten Cate E2 (Re 4.1), 6/12/24 cells per D: u_max within 3 % on the finest"),
     ("ten-cate-e3", "DLM/FD settling sphere, ten Cate E3 (Re 11.6), 6/12/24 cells per D: u_max within 3 % on the finest"),
@@ -128,6 +132,9 @@ fn reported(
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
     if name == "sphere-drag-curve" {
         return drag_curve(comm, name, quick, out);
+    }
+    if let Some(rest) = name.strip_prefix("spheroid-stokes") {
+        return super::spheroid::validate(comm, name, rest, quick);
     }
     if let Some(rest) = name.strip_prefix("cubic-array") {
         return cubic_array(comm, name, rest, quick);
