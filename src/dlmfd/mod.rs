@@ -61,7 +61,7 @@
 //! `refine` (surface-following levels), `coupling` (the step and the forces),
 //! `motion` (Newton–Euler of free particles, wall contacts), `sphere` and
 //! `settling` (the fixed-sphere and ten Cate validations), `spheroid` (Oberbeck's
-//! Stokes drag of a prolate spheroid).
+//! Stokes drag of a prolate spheroid), `settling_cube` (a cube in ten Cate's box).
 
 pub mod coupling;
 pub mod cubic;
@@ -71,6 +71,7 @@ pub mod particle;
 pub mod points;
 pub mod refine;
 pub mod settling;
+pub mod settling_cube;
 pub mod sphere;
 pub mod spheroid;
 pub mod stencil;

@@ -335,6 +335,38 @@ pub fn run(comm: &Comm, case: &CellRun) -> Result<CellResult, DlmfdError> {
     })
 }
 
+/// A figure of a report (gated when `reference` ≠ 0 and `gate` finite; the
+/// others always pass); `cost` = (cells, steps, wall s).
+pub(super) fn figure(
+    name: &str,
+    metric: &str,
+    value: Real,
+    reference: Real,
+    gate: Real,
+    source: &str,
+    cost: (usize, u64, Real),
+) -> Figure {
+    let rel_error = if reference != 0.0 {
+        (value - reference).abs() / reference.abs()
+    } else {
+        value.abs()
+    };
+    Figure {
+        name: name.into(),
+        metric: metric.into(),
+        value,
+        reference,
+        rel_error,
+        cells: cost.0,
+        steps: cost.1,
+        wall_s: cost.2,
+        gate,
+        at_least: false,
+        pass: reference == 0.0 || rel_error <= gate,
+        source: source.into(),
+    }
+}
+
 /// 1/K_∞ and A from the two boxes (x₁ = R_v, x₂ = R_v/2): z = 1/K_box + 2.8373 x
 /// = 1/K_∞ + A x³.
 pub fn extrapolate(k1: Real, k2: Real) -> (Real, Real) {
@@ -364,37 +396,6 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
     };
     let source = "VALIDATION.md §7: Oberbeck 1876 (Happel & Brenner 1965 §4-30), exact";
     let mut figures = Vec::new();
-    let fig = |name: String,
-               metric: &str,
-               value: Real,
-               reference: Real,
-               gate: Real,
-               source: &str,
-               r: (usize, u64, Real)| {
-        let rel_error = if reference != 0.0 {
-            (value - reference).abs() / reference.abs()
-        } else {
-            value.abs()
-        };
-        Figure {
-            name,
-            metric: metric.into(),
-            value,
-            reference,
-            rel_error,
-            cells: r.0,
-            steps: r.1,
-            wall_s: r.2,
-            gate,
-            at_least: false,
-            pass: if reference != 0.0 {
-                rel_error <= gate
-            } else {
-                true
-            },
-            source: source.into(),
-        }
-    };
     for (i, &n) in ns.iter().enumerate() {
         // the gate: the study's finest mesh, or a single run from h = 1/32
         let finest = !quick && ((rest.is_empty() && i == ns.len() - 1) || n >= 32);
@@ -414,8 +415,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                 let cost = (r.cells, r.steps, r.wall_s);
                 // the sphere in the unit box is Zick & Homsy's c = 0.027 array
                 let zh = body == Body::Sphere && box_side == 1;
-                figures.push(fig(
-                    tag.clone(),
+                figures.push(figure(
+                    &tag,
                     "K in the periodic box, F/(6 pi mu R_v U)",
                     r.k_box,
                     if zh { 2.008 } else { 0.0 },
@@ -427,8 +428,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     },
                     cost,
                 ));
-                figures.push(fig(
-                    tag.clone(),
+                figures.push(figure(
+                    &tag,
                     "multiplier force / driving force",
                     r.force / r.driving,
                     0.0,
@@ -436,8 +437,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     "reported",
                     cost,
                 ));
-                figures.push(fig(
-                    tag.clone(),
+                figures.push(figure(
+                    &tag,
                     "Reynolds number U 2R_v/nu",
                     r.reynolds,
                     0.0,
@@ -445,8 +446,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     "reported",
                     cost,
                 ));
-                figures.push(fig(
-                    tag,
+                figures.push(figure(
+                    &tag,
                     "CPU time (s)",
                     r.cpu_s,
                     0.0,
@@ -463,8 +464,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                 rs[0].wall_s + rs[1].wall_s,
             );
             let tag = format!("{name} h 1/{n} {}", body.name());
-            figures.push(fig(
-                tag.clone(),
+            figures.push(figure(
+                &tag,
                 "K_inf = F/(6 pi mu R_v U), unbounded (two boxes, Hasimoto term out)",
                 k,
                 body.exact(),
@@ -473,8 +474,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                 cost,
             ));
             if body == Body::Sphere {
-                figures.push(fig(
-                    tag,
+                figures.push(figure(
+                    &tag,
                     "fitted x^3 coefficient A (Hasimoto 1959: 4 pi/3)",
                     a,
                     4.0 * PI / 3.0,
@@ -483,8 +484,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     cost,
                 ));
             } else {
-                figures.push(fig(
-                    tag.clone(),
+                figures.push(figure(
+                    &tag,
                     "fitted x^3 coefficient A",
                     a,
                     0.0,
@@ -492,8 +493,8 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     "reported",
                     cost,
                 ));
-                figures.push(fig(
-                    tag,
+                figures.push(figure(
+                    &tag,
                     "K_inf(spheroid) / K_inf(sphere), same mesh",
                     k / k_inf[0],
                     body.exact(),

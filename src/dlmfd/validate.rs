@@ -45,6 +45,10 @@ pub const CASES: &[(&str, &str)] = &[
     ("spheroid-stokes-16", "the spheroid Stokes drag at h = 1/16 only (6 cells per minor axis)"),
     ("spheroid-stokes-24", "the spheroid Stokes drag at h = 1/24 only (9 cells per minor axis)"),
     ("spheroid-stokes-32", "the spheroid Stokes drag at h = 1/32 only (12 cells per minor axis)"),
+    ("settling-cube", "DLM/FD cube (volume of ten Cate's sphere) settling in ten Cate's box, oil E4, 6 and 12 cells per d_v, free rotation: u_max, Re and orientation, against Hölzer & Sommerfeld 2008 (reported, not gated)"),
+    ("settling-cube-6", "the settling cube at 6 cells per d_v only"),
+    ("settling-cube-12", "the settling cube at 12 cells per d_v only"),
+    ("settling-cube-24", "the settling cube at 24 cells per d_v only"),
     ("ten-cate-e1", "DLM/FD settling sphere in a closed box, ten Cate et al. 2002 E1 (Re 1.5), 6/12/24 cells per D: u_max within 3 % on the finest; trajectory to rest (CSV + PNG with --out)"),
     ("ten-cate-e2", "DLM/FD settling sphere, ten Cate E2 (Re 4.1), 6/12/24 cells per D: u_max within 3 % on the finest"),
     ("ten-cate-e3", "DLM/FD settling sphere, ten Cate E3 (Re 11.6), 6/12/24 cells per D: u_max within 3 % on the finest"),
@@ -132,6 +136,9 @@ fn reported(
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DlmfdError> {
     if name == "sphere-drag-curve" {
         return drag_curve(comm, name, quick, out);
+    }
+    if let Some(rest) = name.strip_prefix("settling-cube") {
+        return super::settling_cube::validate(comm, name, rest, quick, out);
     }
     if let Some(rest) = name.strip_prefix("spheroid-stokes") {
         return super::spheroid::validate(comm, name, rest, quick);
