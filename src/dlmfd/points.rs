@@ -5,9 +5,13 @@
 //! Spheres: a Fibonacci (golden-angle) spiral of N = ⌈4πR²/(αh)²⌉ points, whose
 //! spacing is uniform to a few per cent. Spheroids: the same spiral with the axial
 //! coordinate mapped to equal areas (`crate::shape::spheroid::surface_points`),
-//! N = ⌈A/(αh)²⌉ with A the exact area, turned to the world frame. Polyhedra: each hull triangle sampled on a
-//! barycentric grid of n = ⌈longest edge/(αh)⌉ divisions; points that fall inside
-//! another part of a composite (a glued internal face) are dropped.
+//! N = ⌈A/(αh)²⌉ with A the exact area, turned to the world frame. Polyhedra: each
+//! hull triangle sampled at the centroids of its n² sub-triangles (a barycentric
+//! grid of n divisions), n = max(⌈√(area)/(αh)⌉, ⌈longest edge/(2αh)⌉): one point
+//! per (αh)² of area, as on spheres. (The former n = ⌈longest edge/(αh)⌉ put 2.3–4
+//! times as many, spacing αh/2 on a cube, and the Uzawa iteration stalled on a
+//! cube at 6 cells per d_v.) Points that fall inside another part of a composite
+//! (a glued internal face) are dropped.
 
 use super::particle::Particle;
 use crate::math::{Real, Vec3};
@@ -59,7 +63,17 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
         let edge = (0..3)
             .map(|k| super::particle::norm(super::particle::sub(t[(k + 1) % 3], t[k])))
             .fold(0.0, Real::max);
-        let n = (edge / spacing).ceil().max(1.0) as usize;
+        let area = 0.5
+            * super::particle::norm(super::particle::cross(
+                super::particle::sub(t[1], t[0]),
+                super::particle::sub(t[2], t[0]),
+            ));
+        // n² points on the triangle: one per spacing² of area, and no more than
+        // two spacings apart along the longest edge
+        let n = (area.sqrt() / spacing)
+            .ceil()
+            .max((0.5 * edge / spacing).ceil())
+            .max(1.0) as usize;
         // centroids of the n² sub-triangles: no point is shared by two triangles
         for i in 0..n {
             for j in 0..n - i {
