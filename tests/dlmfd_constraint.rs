@@ -83,6 +83,60 @@ fn moving_particle_is_rigid_after_the_step() {
     assert_eq!(dl.series.len(), 3);
 }
 
+/// After three coupled steps with the post-projection stage, the interpolated
+/// velocity at every boundary point of `p` is its rigid velocity to the Uzawa
+/// tolerance and every interior cell is exactly rigid.
+fn rigid_after_three_steps(p: Particle) {
+    let comm = Comm::Serial;
+    let mut flow = small_flow(&comm, &p);
+    let params = DlmfdParams {
+        post: true,
+        ..DlmfdParams::default()
+    };
+    let tol = params.uzawa.tolerance;
+    let mut dl = Dlmfd::new(&comm, &flow, vec![p.clone()], params).unwrap();
+    for _ in 0..3 {
+        let st = dl.step(&comm, &mut flow).unwrap();
+        assert!(st.uzawa.converged && st.uzawa.iterations > 0);
+    }
+    let b: &Constraint = dl.constraint();
+    let mut bu = vec![0.0; b.n_points()];
+    for c in 0..3 {
+        let ug: Vec<f64> = b.owned.iter().map(|o| flow.u[c][o.unwrap()]).collect();
+        b.apply(&ug, &mut bu);
+        for (k, s) in b.points.iter().enumerate() {
+            let w = p.rigid_velocity(s.x)[c];
+            assert!(
+                (bu[k] - w).abs() < 200.0 * tol,
+                "point {k}: {} vs {w}",
+                bu[k]
+            );
+        }
+    }
+    assert!(!b.interior.is_empty());
+    for &(l, _) in &b.interior {
+        let w = p.rigid_velocity(flow.mesh.centre(l));
+        for c in 0..3 {
+            assert_eq!(flow.u[c][l], w[c]);
+        }
+    }
+}
+
+#[test]
+fn moving_spheroid_and_cube_are_rigid_after_the_step() {
+    // reference: the constraint itself, exact (as above), on the analytic spheroid
+    // (a = 0.25, b = 0.125, turned) and on a turned cube through parry
+    let (s, c) = (0.3f64).sin_cos();
+    let mut p = Particle::sphere(0.25, 2.0, [0.5, 0.5, 0.5], Motion::Imposed);
+    p.shape = octograin::shape::Shape::spheroid(0.25, 0.125).unwrap();
+    p.orientation = [c, 0.0, s * 0.6, s * 0.8];
+    p.velocity = [0.2, -0.1, 0.05];
+    p.omega = [0.0, 1.5, -2.0];
+    rigid_after_three_steps(p.clone());
+    p.shape = octograin::shape::Shape::cube(0.25).unwrap();
+    rigid_after_three_steps(p);
+}
+
 #[test]
 fn spreading_is_the_transpose_of_interpolation() {
     // reference: exact, <Bv, μ> = <v, Bᵀμ>
