@@ -46,10 +46,11 @@
 //! out): 1/K_∞ = (8 z₂ − z₁)/7, z = 1/K_box + 2.8373 x. Without it the box
 //! figure at L = 1 is 2.0 times the unbounded one (Zick & Homsy's 2.008).
 //!
-//! Figures, at each of three resolutions h = 1/16, 1/24, 1/32 (6–12 cells per
-//! minor axis 2b = 0.295, 12–24 across the sphere): K_∞ of each body (the raw
-//! figure, reported: it carries the discretisation error of the body's drag,
-//! −2 to −4 % here as for the sphere), and the ratio K_∞(spheroid)/K_∞(sphere)
+//! Figures, at each of three resolutions h = 1/16, 1/24, 1/32 (4.7, 7.1, 9.5
+//! cells per minor axis 2b = 0.295; 6, 8.9, 11.9 across the sphere): K_∞ of each
+//! body (the raw figure, reported: it carries the discretisation error of the
+//! body's drag, −4.4 % at h = 1/16 and −2.2 % at 1/24 and 1/32 for the sphere, as
+//! the cubic array's −4 % at level 5 in its box), and the ratio K_∞(spheroid)/K_∞(sphere)
 //! on the same mesh against the exact 0.9556 and 1.0944 — gated at 3 % on the
 //! finest mesh. The ratio takes out the error the mesh makes alike on any body of
 //! that size (the hydrodynamic radius of the stencil, `mod.rs`); what is left is
