@@ -130,3 +130,17 @@ fn composite_bar_rests_level() {
         0.5 * a - z
     );
 }
+
+/// Spheroids are DLM/FD-only: a DEM setup holding one is refused with a clear
+/// error, not run with a wrong contact.
+#[test]
+fn spheroid_grains_are_refused() {
+    let mut s = Setup::new(Params::new(law(1e4), law(1e4)));
+    let sp = s.add_shape(Shape::spheroid(0.02, 0.01).unwrap());
+    s.add_body(sp, [0.0, 0.0, 0.1], [0.0; 3], [1.0, 0.0, 0.0, 0.0], 2500.0);
+    let e = Dem::new(&Comm::Serial, s)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("spheroid") && e.contains("DLM/FD"), "{e}");
+}
