@@ -3,9 +3,15 @@
 //! 2011 §2.3 use α ≈ 1).
 //!
 //! Spheres: a Fibonacci (golden-angle) spiral of N = ⌈4πR²/(αh)²⌉ points, whose
-//! spacing is uniform to a few per cent. Polyhedra: each hull triangle sampled on a
-//! barycentric grid of n = ⌈longest edge/(αh)⌉ divisions; points that fall inside
-//! another part of a composite (a glued internal face) are dropped.
+//! spacing is uniform to a few per cent. Spheroids: the same spiral with the axial
+//! coordinate mapped to equal areas (`crate::shape::spheroid::surface_points`),
+//! N = ⌈A/(αh)²⌉ with A the exact area, turned to the world frame. Polyhedra: each
+//! hull triangle sampled at the centroids of its n² sub-triangles (a barycentric
+//! grid of n divisions), n = max(⌈√(area)/(αh)⌉, ⌈longest edge/(2αh)⌉): one point
+//! per (αh)² of area, as on spheres. (The former n = ⌈longest edge/(αh)⌉ put 2.3–4
+//! times as many, spacing αh/2 on a cube, and the Uzawa iteration stalled on a
+//! cube at 6 cells per d_v.) Points that fall inside another part of a composite
+//! (a glued internal face) are dropped.
 
 use super::particle::Particle;
 use crate::math::{Real, Vec3};
@@ -38,13 +44,36 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
             })
             .collect();
     }
+    if let Some((a, b)) = p.shape.spheroid_axes() {
+        let q = p.orientation;
+        return crate::shape::spheroid::surface_points(a, b, spacing)
+            .into_iter()
+            .map(|v| {
+                let w = crate::dem::particles::rotate(q, v);
+                SurfacePoint {
+                    x: std::array::from_fn(|d| p.centre[d] + w[d]),
+                    particle: index,
+                }
+            })
+            .collect();
+    }
     let tol = 1e-9 * p.bounding_radius();
     let mut out = Vec::new();
     for t in p.surface_triangles() {
         let edge = (0..3)
             .map(|k| super::particle::norm(super::particle::sub(t[(k + 1) % 3], t[k])))
             .fold(0.0, Real::max);
-        let n = (edge / spacing).ceil().max(1.0) as usize;
+        let area = 0.5
+            * super::particle::norm(super::particle::cross(
+                super::particle::sub(t[1], t[0]),
+                super::particle::sub(t[2], t[0]),
+            ));
+        // n² points on the triangle: one per spacing² of area, and no more than
+        // two spacings apart along the longest edge
+        let n = (area.sqrt() / spacing)
+            .ceil()
+            .max((0.5 * edge / spacing).ceil())
+            .max(1.0) as usize;
         // centroids of the n² sub-triangles: no point is shared by two triangles
         for i in 0..n {
             for j in 0..n - i {
@@ -82,6 +111,21 @@ mod tests {
         }
         let mean = (std::f64::consts::PI / pts.len() as Real).sqrt();
         assert!((mean - 1.0 / 16.0).abs() < 1e-3 / 16.0 * 16.0, "{mean}");
+    }
+
+    #[test]
+    fn turned_spheroid_points_lie_on_its_surface() {
+        // reference: exact geometry; N = ⌈A/spacing²⌉ with A the exact area
+        let mut p = Particle::sphere(1.0, 1.0, [0.3, -0.2, 0.1], Motion::Fixed);
+        p.shape = crate::shape::Shape::spheroid(0.6, 0.3).unwrap();
+        let h = (0.4f64).sin_cos();
+        p.orientation = [h.1, h.0 * 0.6, 0.0, h.0 * 0.8];
+        let pts = surface_points(&p, 2, 0.05);
+        let area = crate::shape::spheroid::surface_area(0.6, 0.3);
+        assert_eq!(pts.len(), (area / 0.0025).ceil() as usize);
+        for s in &pts {
+            assert!(p.signed_distance(s.x).abs() < 1e-12 && s.particle == 2);
+        }
     }
 
     #[test]
