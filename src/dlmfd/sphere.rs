@@ -15,8 +15,10 @@
 //! x_lo, outflow at x_hi, free-slip sides, ν = 1/Re, the fluid
 //! started at u = U. The mesh: level 3 (h = D) far away, the surface shell at the
 //! level giving the asked cells per diameter, the wake followed by the wavelet
-//! criterion, adapted every few steps. The run stops when C_D has changed by less
-//! than `steady` (relative) over one time unit D/U, or at `t_end`; for unsteady
+//! criterion, adapted every few steps. The run stops when the mean C_D over the
+//! last time unit D/U differs from the mean over the unit before by less than
+//! `steady` (relative), or at `t_end`, and reports that last mean (C_D jumps a
+//! little at each adapt: a single sample once stopped a run early); for unsteady
 //! flow (Re 300) C_D is the mean over the last `average` time units.
 //!
 //! The setup is the case file `cases/dlmfd_sphere_reRE.toml` (wide box, built in
@@ -224,27 +226,24 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
             break;
         }
         if flow.t >= case.t_min && case.average == 0.0 {
-            // C_D one time unit ago
-            let now = history.last().expect("nonempty").1;
-            let back = history
-                .iter()
-                .rev()
-                .find(|(t, _)| *t <= flow.t - 1.0)
-                .map(|h| h.1);
-            if let Some(b) = back {
-                if ((now - b) / now).abs() < case.steady {
+            // the mean over the last time unit against the one before it
+            let (now, before) = (
+                window_mean(&history, flow.t - 1.0, flow.t),
+                window_mean(&history, flow.t - 2.0, flow.t - 1.0),
+            );
+            if let (Some(now), Some(before)) = (now, before) {
+                if ((now - before) / now).abs() < case.steady {
                     break;
                 }
             }
         }
     }
     let cd = if case.average > 0.0 {
-        let t_from = flow.t - case.average;
-        let w: Vec<&(Real, Real)> = history.iter().filter(|h| h.0 >= t_from).collect();
-        w.iter().map(|h| h.1).sum::<Real>() / w.len() as Real
+        window_mean(&history, flow.t - case.average, flow.t)
     } else {
-        history.last().expect("nonempty").1
-    };
+        window_mean(&history, flow.t - 1.0, flow.t)
+    }
+    .unwrap_or(history.last().expect("nonempty").1);
     Ok(SphereResult {
         cd,
         reference: clift(case.re),
@@ -262,9 +261,39 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
     })
 }
 
+/// The time mean of the samples (t, C_D) over (t0, t1], each weighted by its step
+/// (C_D jumps at each adapt, so a single sample is a poor steady value); None when
+/// the history does not reach back to t0.
+fn window_mean(history: &[(Real, Real)], t0: Real, t1: Real) -> Option<Real> {
+    if history.first().is_none_or(|h| h.0 > t0) {
+        return None;
+    }
+    let (mut sum, mut span) = (0.0, 0.0);
+    for w in history.windows(2) {
+        let ((ta, _), (tb, cd)) = (w[0], w[1]);
+        if tb > t0 && tb <= t1 {
+            sum += cd * (tb - ta);
+            span += tb - ta;
+        }
+    }
+    (span > 0.0).then(|| sum / span)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn window_mean_weights_each_sample_by_its_step() {
+        // reference: exact (a step mean of a piecewise-constant signal)
+        let h = [(0.0, 9.0), (0.5, 1.0), (1.0, 3.0), (2.0, 5.0)];
+        assert_eq!(
+            window_mean(&h, 0.0, 1.0),
+            Some((1.0 * 0.5 + 3.0 * 0.5) / 1.0)
+        );
+        assert_eq!(window_mean(&h, 1.0, 2.0), Some(5.0));
+        assert_eq!(window_mean(&h, -1.0, 1.0), None);
+    }
 
     #[test]
     fn clift_matches_the_table() {
