@@ -141,30 +141,16 @@ impl Dem {
         let mu_r = law.law.rolling;
         let dt = self.dt;
         let rs = &list.run_start;
-        // Split pairs, histories and results at the chunk boundaries.
-        let mut tasks = Vec::with_capacity(n_all.div_ceil(PARTICLE_CHUNK));
-        let (mut pr, mut sr, mut or, mut wr) = (
+        let tasks = split_tasks(
+            n_all,
+            rs,
             &list.pairs[..list.n_sphere],
             &mut list.shear[..list.n_sphere],
             &mut list.out[..],
             &mut list.touched[..],
+            &mut self.particles.f[..],
+            &mut self.particles.t[..],
         );
-        let (mut fr, mut tr) = (&mut self.particles.f[..], &mut self.particles.t[..]);
-        let mut a0 = 0;
-        while a0 < n_all {
-            let a1 = (a0 + PARTICLE_CHUNK).min(n_all);
-            let len = (rs[a1] - rs[a0]) as usize;
-            let (p, p2) = pr.split_at(len);
-            let (s, s2) = std::mem::take(&mut sr).split_at_mut(len);
-            let (o, o2) = std::mem::take(&mut or).split_at_mut(len);
-            let (w, w2) = std::mem::take(&mut wr).split_at_mut(len);
-            let m = a1 - a0;
-            let (f, f2) = std::mem::take(&mut fr).split_at_mut(m);
-            let (t, t2) = std::mem::take(&mut tr).split_at_mut(m);
-            tasks.push((a0, p, s, o, w, f, t));
-            (pr, sr, or, wr, fr, tr) = (p2, s2, o2, w2, f2, t2);
-            a0 = a1;
-        }
         tasks
             .into_par_iter()
             .for_each(|(a0, pairs, shear, out, touched, f, t)| {
@@ -282,13 +268,8 @@ impl Dem {
         let ctx = this.gather_ctx();
         // With no walls, empty wall-history chunks keep the zip below uniform.
         let stride = nw.max(1);
-        let mut none: Vec<Vec3> = Vec::new();
-        let wchunks: &mut [Vec3] = if nw == 0 {
-            none.resize(n, [0.0; 3]);
-            &mut none
-        } else {
-            &mut wall_shear[..n * nw]
-        };
+        let mut none = Vec::new();
+        let wchunks = wall_rows(&mut wall_shear, &mut none, n, nw);
         f[..n]
             .par_chunks_mut(GATHER_CHUNK)
             .zip(t[..n].par_chunks_mut(GATHER_CHUNK))
@@ -462,6 +443,22 @@ impl GatherCtx<'_> {
             sum.f,
             [ts[0] - r * tor[0], ts[1] - r * tor[1], ts[2] - r * tor[2]],
         )
+    }
+}
+
+/// The wall histories of the `n` owned particles, `nw` rows each; with no walls, one
+/// placeholder row per particle in `none`, so that zips over particles stay uniform.
+pub(crate) fn wall_rows<'a>(
+    wall_shear: &'a mut [Vec3],
+    none: &'a mut Vec<Vec3>,
+    n: usize,
+    nw: usize,
+) -> &'a mut [Vec3] {
+    if nw == 0 {
+        none.resize(n, [0.0; 3]);
+        none
+    } else {
+        &mut wall_shear[..n * nw]
     }
 }
 

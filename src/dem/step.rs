@@ -22,7 +22,7 @@
 
 use rayon::prelude::*;
 
-use super::forces::{gather_ctx, Hot, HotX};
+use super::forces::{gather_ctx, wall_rows, Hot, HotX};
 use super::particles::{rotate, rotate_inv, turn, SPHERE};
 use super::world::Dem;
 use crate::math::{Real, Vec3};
@@ -134,13 +134,8 @@ impl Dem {
         let (x_ref, near) = (&self.x_ref, &self.wall_near);
         let radius = &ps.radius;
         let nw = self.walls.len();
-        let mut none: Vec<Vec3> = Vec::new();
-        let wall_shear: &mut [Vec3] = if nw == 0 {
-            none.resize(n, [0.0; 3]);
-            &mut none
-        } else {
-            &mut ps.wall_shear[..n * nw]
-        };
+        let mut none = Vec::new();
+        let wall_shear = wall_rows(&mut ps.wall_shear, &mut none, n, nw);
         // One particle's kicks, drift and prediction with its (gathered) f and t.
         let one = |i: usize,
                    (v, w, x, q): (&mut Vec3, &mut Vec3, &mut Vec3, &mut [Real; 4]),
@@ -253,13 +248,8 @@ impl Dem {
         let (m, inertia, q) = (&ps.mass, &ps.inertia, &ps.q);
         let (hot, hot_x, near) = (&self.hot, &self.hot_x, &self.wall_near);
         let nw = self.walls.len();
-        let mut none: Vec<Vec3> = Vec::new();
-        let wall_shear: &mut [Vec3] = if nw == 0 {
-            none.resize(n, [0.0; 3]);
-            &mut none
-        } else {
-            &mut ps.wall_shear[..n * nw]
-        };
+        let mut none = Vec::new();
+        let wall_shear = wall_rows(&mut ps.wall_shear, &mut none, n, nw);
         ps.v[..n]
             .par_iter_mut()
             .zip(ps.w[..n].par_iter_mut())
