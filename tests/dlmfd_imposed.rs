@@ -85,18 +85,24 @@ fn a_translating_sphere_feels_the_drag_of_the_fixed_one_in_the_stream() {
     );
 }
 
-#[test]
-fn a_path_into_a_wall_stops_the_run_with_a_clear_error() {
-    let out = std::env::temp_dir().join(format!("octograin_into_wall_{}", std::process::id()));
+/// The stderr of `octograin run` on `name`, which must fail with an error (not a panic).
+fn run_error(name: &str) -> String {
+    let out = std::env::temp_dir().join(format!("octograin_{name}_{}", std::process::id()));
     let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
         .args(["run", "--no-progress", "--out"])
         .arg(&out)
-        .arg(case("dlmfd_imposed_into_wall"))
+        .arg(case(name))
         .output()
         .unwrap();
     let _ = std::fs::remove_dir_all(&out);
-    let err = String::from_utf8_lossy(&ran.stderr);
+    let err = String::from_utf8_lossy(&ran.stderr).into_owned();
     assert!(!ran.status.success() && !err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn a_path_into_a_wall_stops_the_run_with_a_clear_error() {
+    let err = run_error("dlmfd_imposed_into_wall");
     assert!(
         err.contains("imposed particle 0") && err.contains("side of the domain on axis 2"),
         "{err}"
@@ -105,16 +111,7 @@ fn a_path_into_a_wall_stops_the_run_with_a_clear_error() {
 
 #[test]
 fn a_path_into_another_particle_stops_the_run_with_a_clear_error() {
-    let out = std::env::temp_dir().join(format!("octograin_into_sphere_{}", std::process::id()));
-    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
-        .args(["run", "--no-progress", "--out"])
-        .arg(&out)
-        .arg(case("dlmfd_imposed_into_sphere"))
-        .output()
-        .unwrap();
-    let _ = std::fs::remove_dir_all(&out);
-    let err = String::from_utf8_lossy(&ran.stderr);
-    assert!(!ran.status.success() && !err.contains("panicked"), "{err}");
+    let err = run_error("dlmfd_imposed_into_sphere");
     assert!(
         err.contains("imposed particle 1") && err.contains("runs into particle 0"),
         "{err}"

@@ -39,7 +39,6 @@
 use super::coupling::{Dlmfd, ForceRecord};
 use super::points::partition_weight;
 use super::setup::Setup;
-use super::stencil::Constraint;
 use super::{DlmfdError, Particle};
 use crate::flow::checkpoint::meta;
 use crate::flow::Flow;
@@ -256,15 +255,7 @@ pub fn load(comm: &Comm, path: &Path, setup: &Setup) -> Result<Resumed, DlmfdErr
             partition_weight(d, &particles, alpha, t.key(i))
         })
     })?;
-    let constraint = Constraint::build(
-        comm,
-        &flow,
-        &particles,
-        params.alpha,
-        params.ghost,
-        params.retract,
-        flow.step,
-    )?;
+    let constraint = params.constraint(comm, &flow, &particles)?;
     let np = constraint.n_points();
     let sweeps = params.sweeps;
     let stored = st["points"].as_u64().ok_or_else(|| corrupt("points"))? as usize;

@@ -82,6 +82,25 @@ impl Default for DlmfdParams {
 }
 
 impl DlmfdParams {
+    /// B for `particles` on `flow`'s mesh with these settings (the point spacing
+    /// α, the ghost form, the retraction); the flow's step labels errors.
+    pub(super) fn constraint(
+        &self,
+        comm: &Comm,
+        flow: &Flow,
+        particles: &[Particle],
+    ) -> Result<Constraint, DlmfdError> {
+        Constraint::build(
+            comm,
+            flow,
+            particles,
+            self.alpha,
+            self.ghost,
+            self.retract,
+            flow.step,
+        )
+    }
+
     pub fn check(&self) -> Result<(), DlmfdError> {
         if !(self.alpha >= 0.25 && self.alpha <= 4.0) {
             return Err(DlmfdError::Param {
@@ -208,15 +227,7 @@ impl Dlmfd {
             });
         }
         check_particles(flow.tree.domain(), &particles)?;
-        let constraint = Constraint::build(
-            comm,
-            flow,
-            &particles,
-            params.alpha,
-            params.ghost,
-            params.retract,
-            flow.step,
-        )?;
+        let constraint = params.constraint(comm, flow, &particles)?;
         let np = constraint.n_points();
         let sweeps = params.sweeps;
         let moments = particles
@@ -255,15 +266,7 @@ impl Dlmfd {
             return Ok(());
         }
         let old = self.constraint.n_points();
-        self.constraint = Constraint::build(
-            comm,
-            flow,
-            &self.particles,
-            self.params.alpha,
-            self.params.ghost,
-            self.params.retract,
-            flow.step,
-        )?;
+        self.constraint = self.params.constraint(comm, flow, &self.particles)?;
         let np = self.constraint.n_points();
         if np != old || self.moving() {
             self.mu = std::array::from_fn(|_| vec![0.0; np]);

@@ -19,6 +19,7 @@ use super::checkpoint::{self, Resumed};
 use super::setup::Setup;
 use super::{Dlmfd, DlmfdError};
 use crate::flow::Flow;
+use crate::math::Real;
 use crate::parallel::Comm;
 use serde_json::Value;
 use std::path::PathBuf;
@@ -77,6 +78,33 @@ impl Session {
     /// The checkpoint file (empty without a plan).
     pub fn path(&self) -> &std::path::Path {
         &self.path
+    }
+
+    /// The words of the resumed checkpoint's `driver` field `key` (`checkpoint::hex`)
+    /// in groups of `W`; `corrupt(key)` when it is not such a string (or its length
+    /// is not a multiple of `W`).
+    pub fn driver_words<const W: usize>(
+        &self,
+        v: &Value,
+        key: &str,
+    ) -> Result<Vec<[Real; W]>, DlmfdError> {
+        let words = v[key]
+            .as_str()
+            .and_then(checkpoint::unhex)
+            .filter(|w| w.len() % W == 0)
+            .ok_or_else(|| self.corrupt(key))?;
+        Ok(words
+            .chunks_exact(W)
+            .map(|w| std::array::from_fn(|k| w[k]))
+            .collect())
+    }
+
+    /// The error of a checkpoint whose `driver` field `key` cannot be read.
+    pub fn corrupt(&self, key: &str) -> DlmfdError {
+        DlmfdError::Restart {
+            file: self.path.clone(),
+            why: format!("corrupt: its `{key}` cannot be read"),
+        }
     }
 
     /// The run resumed from the checkpoint, when there is a plan and its file.

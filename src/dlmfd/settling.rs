@@ -24,7 +24,7 @@
 //! (`session`), the trajectory and u_max stored with them: a resumed run stops at
 //! the same step with the same bits as an uninterrupted one.
 
-use super::checkpoint::{hex, unhex};
+use super::checkpoint::hex;
 use super::session::{Checkpointing, Session};
 use super::setup::{from_text, Setup};
 use super::DlmfdError;
@@ -192,21 +192,10 @@ pub fn run_checkpointed(
     let (mut flow, mut dl, mut cell_steps, mut cells_max) = match session.resume(comm, s)? {
         Some(r) => {
             let v = &r.driver;
-            let bad = |what: &str| DlmfdError::Restart {
-                file: session.path().to_path_buf(),
-                why: format!("corrupt: its `{what}` cannot be read"),
-            };
-            let w = v["history"]
-                .as_str()
-                .and_then(unhex)
-                .ok_or_else(|| bad("history"))?;
-            history = w.chunks_exact(3).map(|w| (w[0], w[1], w[2])).collect();
-            let words = v["figures"]
-                .as_str()
-                .and_then(unhex)
-                .ok_or_else(|| bad("figures"))?;
-            let [cs, sw, wb, um, tm] = words[..] else {
-                return Err(bad("figures"));
+            let h = session.driver_words::<3>(v, "history")?;
+            history = h.into_iter().map(|[t, z, w]| (t, z, w)).collect();
+            let [[cs, sw, wb, um, tm]] = session.driver_words(v, "figures")?[..] else {
+                return Err(session.corrupt("figures"));
             };
             (step_wall, wall_before, u_max, t_u_max) = (sw, wb, um, tm);
             ranks_holding = v["ranks_holding"].as_u64().unwrap_or(0) as usize;

@@ -36,7 +36,7 @@
 //! (`session`), the C_D and lift histories stored with them: a resumed run stops
 //! at the same step with the same C_D, C_L and St bits as an uninterrupted one.
 
-use super::checkpoint::{hex, unhex};
+use super::checkpoint::hex;
 use super::session::{Checkpointing, Session};
 use super::setup::{from_text, Setup};
 use super::wake::{mean_lift, strouhal, Kick};
@@ -260,26 +260,12 @@ pub fn run_checkpointed(
     let (mut flow, mut dl, mut cell_steps, mut cells_max) = match session.resume(comm, s)? {
         Some(r) => {
             let v = &r.driver;
-            let bad = |what: &str| DlmfdError::Restart {
-                file: session.path().to_path_buf(),
-                why: format!("corrupt: its `{what}` cannot be read"),
-            };
-            let h = v["history"]
-                .as_str()
-                .and_then(unhex)
-                .ok_or_else(|| bad("history"))?;
-            history = h.chunks_exact(2).map(|w| (w[0], w[1])).collect();
-            let l = v["lift"]
-                .as_str()
-                .and_then(unhex)
-                .ok_or_else(|| bad("lift"))?;
-            lift = l.chunks_exact(3).map(|w| (w[0], w[1], w[2])).collect();
-            let words = v["figures"]
-                .as_str()
-                .and_then(unhex)
-                .ok_or_else(|| bad("figures"))?;
-            let [cs, sw, wb] = words[..] else {
-                return Err(bad("figures"));
+            let h = session.driver_words::<2>(v, "history")?;
+            history = h.into_iter().map(|[t, c]| (t, c)).collect();
+            let l = session.driver_words::<3>(v, "lift")?;
+            lift = l.into_iter().map(|[t, y, z]| (t, y, z)).collect();
+            let [[cs, sw, wb]] = session.driver_words(v, "figures")?[..] else {
+                return Err(session.corrupt("figures"));
             };
             (step_wall, wall_before) = (sw, wb);
             boundary_points = v["boundary_points"].as_u64().unwrap_or(0) as usize;
