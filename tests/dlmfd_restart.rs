@@ -318,3 +318,52 @@ fn validation_runs_resume_bit_for_bit() {
     assert!(straight.steps > 4, "{} steps", straight.steps);
     assert_eq!(bits(&straight), bits(&resumed));
 }
+
+/// The cubic array's checkpoints (`dlmfd::cubic`, Zick & Homsy's c = 0.064 at
+/// surface level 4, to t = 0.03, 16 steps): straight, and stopped after a few steps and
+/// resumed from its folder: the same bits of K and the same steps.
+#[test]
+fn cubic_array_resumes_bit_for_bit() {
+    use octograin::dlmfd::session::Checkpointing;
+    use octograin::dlmfd::{cubic, DlmfdError};
+    let c = Comm::Serial;
+    let plan = |dir: &Path, stop_after| Checkpointing {
+        dir: dir.to_path_buf(),
+        minutes: 0.0,
+        steps: 4,
+        stop_after,
+    };
+    let mut run = cubic::CubicRun::new(0.064, 4).unwrap();
+    run.t_end = 0.03;
+    let straight = cubic::run(&c, &run).unwrap();
+    let dir = scratch("cubic_session");
+    let stopped = cubic::run_checkpointed(&c, &run, Some(&plan(&dir, 6)), "c").unwrap_err();
+    assert!(
+        matches!(stopped, DlmfdError::Paused { step: 6, .. }),
+        "{stopped}"
+    );
+    let resumed = cubic::run_checkpointed(&c, &run, Some(&plan(&dir, 0)), "c").unwrap();
+    let bits = |r: &cubic::CubicResult| {
+        (
+            r.k.to_bits(),
+            r.force.to_bits(),
+            r.superficial_velocity.to_bits(),
+            r.steps,
+            r.cells,
+        )
+    };
+    assert!(straight.steps > 6, "{} steps", straight.steps);
+    assert_eq!(bits(&straight), bits(&resumed));
+    let again = cubic::run_checkpointed(&c, &run, Some(&plan(&dir, 0)), "c").unwrap();
+    assert_eq!(bits(&straight), bits(&again));
+    // another run's checkpoint (another stop rule) is refused, naming the file
+    let mut other = run.clone();
+    other.steady = 1e-4;
+    let err = cubic::run_checkpointed(&c, &other, Some(&plan(&dir, 0)), "c")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("c.dlmfd.ckpt.h5") && err.contains("another run"),
+        "{err}"
+    );
+}

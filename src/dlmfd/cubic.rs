@@ -19,7 +19,13 @@
 //! 5, built in with `include_str!`) with the surface level set (`mesh.level` two
 //! below it, `flow.fixed_dt` = 0.5 h²/ν following it) and the sphere resized to
 //! the asked c; ν, f, L and the rest are the file's.
+//!
+//! `run_checkpointed` writes checkpoints on a schedule and resumes from them
+//! (`session`; a level-6 run takes about an hour), the U history of the steady
+//! stop stored with them: a resumed run stops at the same step with the same K.
 
+use super::checkpoint::hex;
+use super::session::{Checkpointing, Session};
 use super::setup::{from_text, Setup};
 use super::DlmfdError;
 use crate::flow::Flow;
@@ -110,6 +116,14 @@ impl CubicRun {
     pub fn radius(&self) -> Real {
         self.setup.particles[0].radius
     }
+
+    /// What a checkpoint must be of to resume this run (`session`).
+    pub fn describe(&self) -> String {
+        format!(
+            "cubic array c {} at surface level {}, dt {}, t_end {}, steady {}",
+            self.c, self.level, self.dt, self.t_end, self.steady
+        )
+    }
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -129,21 +143,58 @@ pub struct CubicResult {
 }
 
 pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
+    run_checkpointed(comm, case, None, "")
+}
+
+/// `run`, with its checkpoints in `plan`'s folder as `STEM.dlmfd.ckpt.h5`
+/// (`session`: written on its schedule, resumed from when present).
+pub fn run_checkpointed(
+    comm: &Comm,
+    case: &CubicRun,
+    plan: Option<&Checkpointing>,
+    stem: &str,
+) -> Result<CubicResult, DlmfdError> {
     let t0 = Instant::now();
     let s = &case.setup;
     let (nu, f) = (s.flow.nu, s.flow.body_force[0]);
     let a = case.radius();
     let domain = &s.domain;
-    let (mut flow, mut dl) = s.start(comm)?;
+    let mut session = Session::new(plan, stem, case.describe());
     let superficial = |flow: &Flow| {
         let m = &flow.mesh;
         reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i])
     };
     let mut history: Vec<(Real, Real)> = Vec::new();
-    loop {
+    let (mut wall_before, mut finished) = (0.0, false);
+    let (mut flow, mut dl) = match session.resume(comm, s)? {
+        Some(r) => {
+            let v = &r.driver;
+            let h = session.driver_words::<2>(v, "history")?;
+            history = h.into_iter().map(|[t, u]| (t, u)).collect();
+            let [[wb]] = session.driver_words(v, "wall")?[..] else {
+                return Err(session.corrupt("wall"));
+            };
+            wall_before = wb;
+            finished = v["finished"].as_bool() == Some(true);
+            if history.is_empty() {
+                return Err(session.corrupt("history"));
+            }
+            (r.flow, r.dl)
+        }
+        None => s.start(comm)?,
+    };
+    let driver = |history: &[(Real, Real)]| {
+        let flat: Vec<Real> = history.iter().flat_map(|&(t, u)| [t, u]).collect();
+        serde_json::json!({
+            "history": hex(&flat),
+            "wall": hex(&[wall_before + t0.elapsed().as_secs_f64()]),
+        })
+    };
+    while !finished {
         dl.step(comm, &mut flow)?;
         let u = superficial(&flow);
         history.push((flow.t, u));
+        session.after_step(comm, &flow, &dl, || driver(&history))?;
         if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 10 == 0
         {
             let fx = dl.series.last().map_or(0.0, |r| r.force[0]);
@@ -158,6 +209,9 @@ pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
             }
         }
     }
+    if !finished {
+        session.finish(comm, &flow, &dl, driver(&history))?;
+    }
     let u = history.last().expect("one step at least").1;
     let force = dl.series.last().expect("one record per step").force[0];
     let driving = f * domain.volume();
@@ -171,7 +225,7 @@ pub fn run(comm: &Comm, case: &CubicRun) -> Result<CubicResult, DlmfdError> {
         cells: flow.tree.len(),
         steps: dl.steps,
         t: flow.t,
-        wall_s: t0.elapsed().as_secs_f64(),
+        wall_s: wall_before + t0.elapsed().as_secs_f64(),
         uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
     })
 }

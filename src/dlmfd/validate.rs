@@ -15,7 +15,7 @@
 //! resolution (and, for the Gerris box, the box; for the cubic array, the sphere's
 //! size): `octograin run` on the file runs the same setup.
 //!
-//! `--checkpoint DIR` (the fixed-sphere and ten Cate runs): each run keeps its
+//! `--checkpoint DIR` (the fixed-sphere, ten Cate and cubic-array runs): each run keeps its
 //! checkpoint in DIR (`session`: `DIR/sphere-re500-16.dlmfd.ckpt.h5`, ...), written
 //! every `--checkpoint-minutes` of wall time or `--checkpoint-steps` steps, and
 //! the same command resumes from it, with the same bits as an uninterrupted run.
@@ -162,7 +162,10 @@ fn reported(
 
 /// Whether validation `name` can write checkpoints (`--checkpoint DIR`).
 pub fn checkpoints(name: &str) -> bool {
-    name.starts_with("sphere-re") || name.starts_with("ten-cate-") || name == "sphere-drag-curve"
+    name.starts_with("sphere-re")
+        || name.starts_with("ten-cate-")
+        || name.starts_with("cubic-array")
+        || name == "sphere-drag-curve"
 }
 
 /// The validation `name`; with `ck`, the runs of `checkpoints(name)` write
@@ -189,7 +192,7 @@ pub fn run(
         return super::spheroid::validate(comm, name, rest, quick);
     }
     if let Some(rest) = name.strip_prefix("cubic-array") {
-        return cubic_array(comm, name, rest, quick);
+        return cubic_array(comm, name, rest, quick, ck);
     }
     if let Some(rest) = name.strip_prefix("ten-cate-") {
         return ten_cate(comm, name, rest, quick, out, ck);
@@ -476,8 +479,14 @@ fn ten_cate(
 
 /// `cubic-array` (surface levels 4, 5, 6) or `cubic-array-L`; `--quick`: c = 0.064
 /// on level 4, no gate.
-fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Report, DlmfdError> {
-    use super::cubic::{run as cubic, CubicRun, ZICK_HOMSY, ZICK_HOMSY_DENSE};
+fn cubic_array(
+    comm: &Comm,
+    name: &str,
+    rest: &str,
+    quick: bool,
+    ck: Option<&Checkpointing>,
+) -> Result<Report, DlmfdError> {
+    use super::cubic::{run_checkpointed as cubic, CubicRun, ZICK_HOMSY, ZICK_HOMSY_DENSE};
     // `-dense-L`: the denser arrays at surface level L, reported
     let (dense, rest) = match rest.strip_prefix("-dense") {
         Some(r) => (true, r),
@@ -509,7 +518,10 @@ fn cubic_array(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repor
     let mut figures = Vec::new();
     for (i, &level) in levels.iter().enumerate() {
         for &(c, k_ref) in &fractions {
-            let r = cubic(comm, &CubicRun::new(c, level)?)?;
+            // one checkpoint per run, shared by the study and the one-level names
+            let q = if quick { "-quick" } else { "" };
+            let stem = format!("cubic-array-c{c}-level{level}{q}");
+            let r = cubic(comm, &CubicRun::new(c, level)?, ck, &stem)?;
             let tag = format!("{name} c {c} {:.1} cells/D", r.cells_per_d);
             let gate = if i == levels.len() - 1 && !quick && rest.is_empty() && !dense {
                 0.03
