@@ -89,6 +89,8 @@ pub const CASES: &[(&str, &str)] = &[
     ("ten-cate-e3-24", "ten Cate E3 at 24 cells per D only"),
     ("ten-cate-e4-24", "ten Cate E4 at 24 cells per D only"),
     ("ten-cate-e1-6", "ten Cate E1 at 6 cells per D only"),
+    ("ten-cate-e2-6", "ten Cate E2 at 6 cells per D only"),
+    ("ten-cate-e3-6", "ten Cate E3 at 6 cells per D only"),
     ("ten-cate-e4-6", "ten Cate E4 at 6 cells per D only"),
 ];
 
