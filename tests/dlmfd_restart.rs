@@ -238,6 +238,7 @@ fn validation_runs_resume_bit_for_bit() {
         minutes: 0.0,
         steps: 3,
         stop_after,
+        from: None,
     };
     let mut sp = sphere::SphereRun::new(300.0, 4, sphere::SphereBox::Gerris).unwrap();
     assert!(sp.kick.is_some(), "Re 300 spins the sphere at the start");
@@ -332,6 +333,7 @@ fn cubic_array_resumes_bit_for_bit() {
         minutes: 0.0,
         steps: 4,
         stop_after,
+        from: None,
     };
     let mut run = cubic::CubicRun::new(0.064, 4).unwrap();
     run.t_end = 0.03;
@@ -364,6 +366,79 @@ fn cubic_array_resumes_bit_for_bit() {
         .to_string();
     assert!(
         err.contains("c.dlmfd.ckpt.h5") && err.contains("another run"),
+        "{err}"
+    );
+}
+
+/// `--from` (`Session::start_from`): a fixed sphere (Re 300, Gerris box) run at
+/// 4 cells/D to t = 1.5 continues at 8 cells/D from its checkpoint: the mesh is
+/// refined at once to the new surface level (the same boundary points as a run
+/// started at 8 cells/D), the stop rule counts from the start (t_s + adjust +
+/// average), and that run, stopped and resumed from its own checkpoint, gives the
+/// same bits; a checkpoint of another Re is refused, naming the file.
+#[test]
+fn a_run_starts_from_a_coarser_checkpoint() {
+    use octograin::dlmfd::session::Checkpointing;
+    use octograin::dlmfd::{sphere, DlmfdError};
+    let c = Comm::Serial;
+    let plan = |dir: &Path, stop_after, from: Option<PathBuf>| Checkpointing {
+        dir: dir.to_path_buf(),
+        minutes: 0.0,
+        steps: 3,
+        stop_after,
+        from,
+    };
+    let short = |n| {
+        let mut r = sphere::SphereRun::new(300.0, n, sphere::SphereBox::Gerris).unwrap();
+        r.t_end = 1.5;
+        r.t_min = r.t_end;
+        r.average = 1.0;
+        r.adjust = 0.5;
+        r
+    };
+    let dir = scratch("from_coarse");
+    let coarse = sphere::run_checkpointed(&c, &short(4), Some(&plan(&dir, 0, None)), "c4").unwrap();
+    let from = Some(dir.join("c4.dlmfd.ckpt.h5"));
+    let fine = short(8);
+    let fresh = sphere::run(&c, &fine).unwrap();
+    let fine_dir = scratch("from_coarse_fine");
+    let straight =
+        sphere::run_checkpointed(&c, &fine, Some(&plan(&fine_dir, 0, from.clone())), "f8").unwrap();
+    assert_eq!(straight.boundary_points, fresh.boundary_points);
+    assert!(straight.boundary_points > coarse.boundary_points);
+    // t_end = t_s + adjust + average, t_s the coarse run's end
+    assert!(straight.t >= coarse.t + 1.5 && straight.t < coarse.t + 1.5 + 0.2);
+    assert_eq!(straight.history.first().map(|h| h.0 > coarse.t), Some(true));
+    let again_dir = scratch("from_coarse_again");
+    let stopped =
+        sphere::run_checkpointed(&c, &fine, Some(&plan(&again_dir, 4, from.clone())), "f8")
+            .unwrap_err();
+    assert!(matches!(stopped, DlmfdError::Paused { .. }), "{stopped}");
+    let resumed =
+        sphere::run_checkpointed(&c, &fine, Some(&plan(&again_dir, 0, from.clone())), "f8")
+            .unwrap();
+    let bits = |r: &sphere::SphereResult| {
+        let h: Vec<u64> = r
+            .history
+            .iter()
+            .flat_map(|&(t, cd)| [t.to_bits(), cd.to_bits()])
+            .collect();
+        (r.cd.to_bits(), r.cl.to_bits(), r.steps, r.cells, h)
+    };
+    assert_eq!(bits(&straight), bits(&resumed));
+    // another flow's checkpoint (Re 250) is refused, naming the file
+    let mut other = sphere::SphereRun::new(250.0, 8, sphere::SphereBox::Gerris).unwrap();
+    other.t_end = 1.5;
+    let err = sphere::run_checkpointed(
+        &c,
+        &other,
+        Some(&plan(&scratch("from_other"), 0, from)),
+        "o",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("c4.dlmfd.ckpt.h5") && err.contains("--from"),
         "{err}"
     );
 }

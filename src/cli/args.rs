@@ -82,5 +82,10 @@ pub enum Command {
         /// checkpoint (0: run to the end).
         #[arg(long, value_name = "K", default_value_t = 0)]
         stop_after_steps: u64,
+        /// With --checkpoint, for a fixed sphere: start (when DIR holds no
+        /// checkpoint of this run yet) from FILE, the checkpoint of the same Re and
+        /// box at another resolution, refined at once to this one.
+        #[arg(long, value_name = "FILE")]
+        from: Option<PathBuf>,
     },
 }

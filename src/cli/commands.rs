@@ -61,6 +61,7 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
             checkpoint_minutes,
             checkpoint_steps,
             stop_after_steps,
+            from,
         } => {
             let ck = match checkpoint {
                 Some(dir) => Some(octograin::dlmfd::session::Checkpointing {
@@ -68,10 +69,12 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
                     minutes: checkpoint_minutes,
                     steps: checkpoint_steps,
                     stop_after: stop_after_steps,
+                    from,
                 }),
-                None if checkpoint_steps > 0 || stop_after_steps > 0 => {
+                None if checkpoint_steps > 0 || stop_after_steps > 0 || from.is_some() => {
                     return Err(BadInput(
-                        "--checkpoint-steps and --stop-after-steps need --checkpoint DIR".into(),
+                        "--checkpoint-steps, --stop-after-steps and --from need --checkpoint DIR"
+                            .into(),
                     )
                     .into())
                 }
@@ -148,6 +151,12 @@ fn validate(
     if ck.is_some() && !octograin::dlmfd::validate::checkpoints(&name) {
         return Err(BadInput(format!(
             "--checkpoint: validation '{name}' writes no checkpoints (the sphere-re… and ten-cate-… validations do)"
+        ))
+        .into());
+    }
+    if ck.is_some_and(|c| c.from.is_some()) && !name.starts_with("sphere-re") {
+        return Err(BadInput(format!(
+            "--from: validation '{name}' cannot start from another run (the sphere-re… validations can)"
         ))
         .into());
     }

@@ -35,6 +35,9 @@ pub struct Checkpointing {
     pub steps: u64,
     /// end the session after this many steps, with a checkpoint (0: run on)
     pub stop_after: u64,
+    /// start from this checkpoint of the same flow at another resolution, when
+    /// the folder holds none of this run (the fixed sphere: `sphere`)
+    pub from: Option<PathBuf>,
 }
 
 impl Checkpointing {
@@ -136,6 +139,44 @@ impl Session {
                     self.describe
                 ),
             });
+        }
+        Ok(Some(r))
+    }
+
+    /// The plan's `from` checkpoint, loaded for `setup` (its tree as it was: the
+    /// caller adapts it), when there is one and the run has no checkpoint of its
+    /// own; its `driver.run` must start with `flow` (the same flow at another
+    /// resolution), or it is refused, naming the file.
+    pub fn start_from(
+        &self,
+        comm: &Comm,
+        setup: &Setup,
+        flow: &str,
+    ) -> Result<Option<Resumed>, DlmfdError> {
+        let Some(path) = self.plan.as_ref().and_then(|p| p.from.as_ref()) else {
+            return Ok(None);
+        };
+        if !path.is_file() {
+            return Err(DlmfdError::Restart {
+                file: path.clone(),
+                why: "--from: no such file".into(),
+            });
+        }
+        let r = checkpoint::load(comm, path, setup)?;
+        let found = r.driver["run"].as_str().unwrap_or("(none)");
+        if !found.starts_with(flow) {
+            return Err(DlmfdError::Restart {
+                file: path.clone(),
+                why: format!("--from: it is the checkpoint of {found}, not of {flow}"),
+            });
+        }
+        if progress(comm) {
+            eprintln!(
+                "started from {} (t = {}, step {})",
+                path.display(),
+                r.flow.t,
+                r.dl.steps
+            );
         }
         Ok(Some(r))
     }

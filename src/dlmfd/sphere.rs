@@ -127,6 +127,11 @@ pub struct SphereRun {
     pub average: Real,
     /// the start-up spin that breaks the wake's symmetry (Re ≥ 210)
     pub kick: Option<Kick>,
+    /// a run started from another resolution's checkpoint (`--from`) first gets
+    /// this many D/U to adjust to its mesh (10: a convective time over the near
+    /// wake), then its own stop rule counted from its start t_s: the steady stop
+    /// from t_s + adjust, or the unsteady mean over the `average` D/U after that
+    pub adjust: Real,
 }
 
 impl SphereRun {
@@ -186,6 +191,7 @@ impl SphereRun {
                 omega: 0.2,
                 until: 2.0,
             }),
+            adjust: 10.0,
         })
     }
 }
@@ -225,16 +231,23 @@ impl SphereRun {
     /// What a checkpoint of this run must match (`session`).
     pub fn describe(&self) -> String {
         format!(
-            "fixed sphere Re {} in the {:?} box, {} cells/D, t_end {}, t_min {}, steady {}, average {}, kick {:?}",
-            self.re,
-            self.domain,
+            "{}, {} cells/D, t_end {}, t_min {}, steady {}, average {}, kick {:?}, adjust {}",
+            self.flow_key(),
             self.cells_per_d,
             self.t_end,
             self.t_min,
             self.steady,
             self.average,
-            self.kick
+            self.kick,
+            self.adjust
         )
+    }
+}
+
+impl SphereRun {
+    /// The flow, whatever the resolution and stop rule (`Session::start_from`).
+    pub fn flow_key(&self) -> String {
+        format!("fixed sphere Re {} in the {:?} box", self.re, self.domain)
     }
 }
 
@@ -251,7 +264,14 @@ pub fn run_checkpointed(
     let s = &case.setup;
     let (d, u0) = (case.d, case.u);
     let (domain, refine, adapt) = (&s.domain, &s.refine, &s.adapt);
-    let mut session = Session::new(plan, stem, case.describe());
+    let from = plan.and_then(|p| p.from.as_ref());
+    let describe = match from {
+        Some(f) => format!("{}, from {}", case.describe(), f.display()),
+        None => case.describe(),
+    };
+    let mut session = Session::new(plan, stem, describe);
+    // the start time and step (not 0 when started from another resolution)
+    let (mut t_start, mut step0) = (0.0, 0u64);
     let norm = 0.5 * u0 * u0 * PI * d * d / 4.0 * s.params.rho_f;
     let mut history: Vec<(Real, Real)> = Vec::new();
     let mut lift: Vec<(Real, Real, Real)> = Vec::new();
@@ -268,16 +288,42 @@ pub fn run_checkpointed(
                 return Err(session.corrupt("figures"));
             };
             (step_wall, wall_before) = (sw, wb);
+            if from.is_some() {
+                let [[ts, s0]] = session.driver_words(v, "start")?[..] else {
+                    return Err(session.corrupt("start"));
+                };
+                (t_start, step0) = (ts, s0 as u64);
+            }
             boundary_points = v["boundary_points"].as_u64().unwrap_or(0) as usize;
             finished = v["finished"].as_bool() == Some(true);
             let cm = v["cells_max"].as_u64().unwrap_or(0) as usize;
             (r.flow, r.dl, cs, cm)
         }
-        None => {
-            let (flow, dl) = s.start(comm)?;
-            let n = flow.tree.len();
-            (flow, dl, 0.0, n)
+        None => match session.start_from(comm, s, &case.flow_key())? {
+            Some(r) => {
+                let (mut flow, mut dl) = (r.flow, r.dl);
+                (t_start, step0) = (flow.t, dl.steps);
+                // this run's own counters
+                (dl.uzawa_iterations, dl.dlmfd_s, dl.flow_s) = (0, 0.0, 0.0);
+                dl.adapt(comm, &mut flow, adapt, refine)?;
+                let n = flow.tree.len();
+                (flow, dl, 0.0, n)
+            }
+            None => {
+                let (flow, dl) = s.start(comm)?;
+                let n = flow.tree.len();
+                (flow, dl, 0.0, n)
+            }
+        },
+    };
+    // the stop rule, counted from the start of a run from another resolution
+    let (t_end, t_min) = match from {
+        None => (case.t_end, case.t_min),
+        Some(_) if case.average > 0.0 => {
+            let t = t_start + case.adjust + case.average;
+            (t, t)
         }
+        Some(_) => (t_start + case.t_end - case.t_min, t_start + case.adjust),
     };
     let figures = |history: &[(Real, Real)],
                    lift: &[(Real, Real, Real)],
@@ -293,6 +339,7 @@ pub fn run_checkpointed(
             "figures": hex(&[cell_steps, step_wall, wall_before + t0.elapsed().as_secs_f64()]),
             "cells_max": cells_max,
             "boundary_points": boundary_points,
+            "start": hex(&[t_start, step0 as Real]),
         })
     };
     loop {
@@ -329,10 +376,10 @@ pub fn run_checkpointed(
                 st.uzawa.residual_final, st.boundary_points, st.interior_points, st.flow_s, st.dlmfd_s
             );
         }
-        if flow.t >= case.t_end {
+        if flow.t >= t_end {
             break;
         }
-        if flow.t >= case.t_min && case.average == 0.0 {
+        if flow.t >= t_min && case.average == 0.0 {
             // the mean over the last time unit against the one before it
             let (now, before) = (
                 window_mean(&history, flow.t - 1.0, flow.t),
@@ -394,11 +441,11 @@ pub fn run_checkpointed(
         reference: clift(case.re),
         cells: flow.tree.len(),
         cells_max,
-        steps: dl.steps,
+        steps: dl.steps - step0,
         t: flow.t,
         wall_s: wall_before + t0.elapsed().as_secs_f64(),
         us_per_cell_step: 1e6 * step_wall / cell_steps,
-        uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
+        uzawa_per_step: dl.uzawa_iterations as Real / (dl.steps - step0).max(1) as Real,
         dlmfd_share: dl.dlmfd_s / (dl.dlmfd_s + dl.flow_s),
         boundary_points,
         uniform_cells: domain.volume() / domain.cell_size(refine.max_level).powi(3),
