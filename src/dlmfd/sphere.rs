@@ -231,15 +231,14 @@ impl SphereRun {
     /// What a checkpoint of this run must match (`session`).
     pub fn describe(&self) -> String {
         format!(
-            "{}, {} cells/D, t_end {}, t_min {}, steady {}, average {}, kick {:?}, adjust {}",
+            "{}, {} cells/D, t_end {}, t_min {}, steady {}, average {}, kick {:?}",
             self.flow_key(),
             self.cells_per_d,
             self.t_end,
             self.t_min,
             self.steady,
             self.average,
-            self.kick,
-            self.adjust
+            self.kick
         )
     }
 }
@@ -266,7 +265,12 @@ pub fn run_checkpointed(
     let (domain, refine, adapt) = (&s.domain, &s.refine, &s.adapt);
     let from = plan.and_then(|p| p.from.as_ref());
     let describe = match from {
-        Some(f) => format!("{}, from {}", case.describe(), f.display()),
+        Some(f) => format!(
+            "{}, adjust {}, from {}",
+            case.describe(),
+            case.adjust,
+            f.display()
+        ),
         None => case.describe(),
     };
     let mut session = Session::new(plan, stem, describe);
