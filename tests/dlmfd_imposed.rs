@@ -13,6 +13,17 @@
 //!
 //! A path into a wall or into another particle stops the run with an error naming
 //! the particle and the side or the other particle.
+//!
+//! The added inertia of an imposed body (reference: exact — the unsteady Stokes
+//! force on an oscillating sphere, Landau & Lifshitz §24 problem 5, `dlmfd::
+//! oscillating`): `validate oscillating-sphere --quick` (4 cells/D, 3 periods, about
+//! 15 s) fits F = −C_in U − C_out dU/dt. The reported force includes ρ_f V dU/dt
+//! (`coupling`), which moves C_out by ρ_f V, half of the exact C_out = 2 ρ_f V:
+//! with it, C_out must be nearer the exact value than without it (the fit of the
+//! same run with the term taken out) and within a quarter of it (half the term:
+//! the term missing gives +36 %, counted twice −64 %, reversed +86 %; −14 %
+//! measured, the first-order time error of dt = T/200), and C_in within 10 % (the
+//! in-phase drag on this coarse mesh; +2 % measured).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -115,5 +126,44 @@ fn a_path_into_another_particle_stops_the_run_with_a_clear_error() {
     assert!(
         err.contains("imposed particle 1") && err.contains("runs into particle 0"),
         "{err}"
+    );
+}
+
+#[test]
+fn the_added_inertia_brings_the_oscillating_sphere_to_the_stokes_force() {
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["validate", "oscillating-sphere", "--quick", "--json"])
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .expect("the octograin binary runs");
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let get = |metric: &str| {
+        let f = doc["figures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["metric"] == metric)
+            .unwrap_or_else(|| panic!("no figure {metric}"));
+        let (v, r) = (
+            f["value"].as_f64().unwrap(),
+            f["reference"].as_f64().unwrap(),
+        );
+        (v, r)
+    };
+    let (c_out, exact) = get("C_out (added mass and Basset)");
+    let (bare, _) = get("C_out without the added inertia rho_f V dU/dt");
+    assert!(
+        (c_out - exact).abs() < (bare - exact).abs() && (c_out - exact).abs() < 0.25 * exact,
+        "C_out {c_out} with the added inertia, {bare} without, exact {exact}"
+    );
+    let (c_in, exact_in) = get("C_in (in-phase drag, F = -C_in U - C_out dU/dt)");
+    assert!(
+        ((c_in - exact_in) / exact_in).abs() < 0.1,
+        "C_in {c_in}, exact {exact_in}"
     );
 }

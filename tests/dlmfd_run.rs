@@ -270,3 +270,23 @@ fn the_spheroid_and_cube_validations_run_their_case_files() {
         fingerprint(&load("cases/dlmfd_settling_cube.toml"))
     );
 }
+
+#[test]
+fn the_oscillating_sphere_validation_runs_its_case_file() {
+    // reference: exact — `validate oscillating-sphere-16` builds its run from
+    // cases/dlmfd_oscillating_sphere.toml unchanged (the file is at 16 cells/D)
+    use octograin::dlmfd::oscillating::OscillationRun;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let f = "cases/dlmfd_oscillating_sphere.toml";
+    let case = octograin::case::load(&root.join(f)).unwrap();
+    let file = octograin::dlmfd::setup::build(&case, f).unwrap();
+    let run = OscillationRun::new(16, 1).unwrap();
+    assert_eq!(fingerprint(&run.setup), fingerprint(&file));
+    assert_eq!(
+        run.setup.particles[0].trajectory,
+        file.particles[0].trajectory
+    );
+    // the file's numbers are those its header states: a/delta = 1.5, Re_A = 0.225
+    let (ratio, re_a) = run.numbers();
+    assert!((ratio - 1.5).abs() < 1e-12 && (re_a - 0.225).abs() < 1e-12);
+}

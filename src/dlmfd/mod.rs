@@ -63,13 +63,16 @@
 //! prescribed motion of imposed particles), `checkpoint` (the coupling's state
 //! beside the flow's, to resume bit for bit), `sphere` and
 //! `settling` (the fixed-sphere and ten Cate validations), `spheroid` (Oberbeck's
-//! Stokes drag of a prolate spheroid), `settling_cube` (a cube in ten Cate's box).
+//! Stokes drag of a prolate spheroid), `settling_cube` (a cube in ten Cate's box),
+//! `oscillating` (a sphere oscillating in fluid at rest: the force on an imposed
+//! body, added inertia included, against the unsteady Stokes solution).
 
 pub mod checkpoint;
 pub mod coupling;
 pub mod cubic;
 pub mod error;
 pub mod motion;
+pub mod oscillating;
 pub mod particle;
 pub mod points;
 pub mod refine;

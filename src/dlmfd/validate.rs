@@ -72,6 +72,9 @@ pub const CASES: &[(&str, &str)] = &[
     ("spheroid-stokes-16", "the spheroid Stokes drag at h = 1/16 only (4.7 cells per minor axis)"),
     ("spheroid-stokes-24", "the spheroid Stokes drag at h = 1/24 only (7.1 cells per minor axis)"),
     ("spheroid-stokes-32", "the spheroid Stokes drag at h = 1/32 only (9.5 cells per minor axis; gated)"),
+    ("oscillating-sphere", "DLM/FD sphere oscillating in fluid at rest (imposed, A/a = 0.05, a/delta = 1.5, closed 8 D box), 8 and 16 cells per D: the fitted in-phase and out-of-phase force coefficients against the exact unsteady Stokes force (Landau & Lifshitz §24 problem 5), also without the added-inertia term (reported)"),
+    ("oscillating-sphere-8", "the oscillating sphere at 8 cells per D only"),
+    ("oscillating-sphere-16", "the oscillating sphere at 16 cells per D only"),
     ("settling-cube", "DLM/FD cube (volume of ten Cate's sphere) settling in ten Cate's box, oil E4, 6 and 12 cells per d_v, free rotation: u_max, Re and orientation, against Hölzer & Sommerfeld 2008 (reported, not gated)"),
     ("settling-cube-6", "the settling cube at 6 cells per d_v only"),
     ("settling-cube-12", "the settling cube at 12 cells per d_v only"),
@@ -184,6 +187,9 @@ pub fn run(
     }
     if let Some(rest) = name.strip_prefix("settling-cube") {
         return super::settling_cube::validate(comm, name, rest, quick, out);
+    }
+    if let Some(rest) = name.strip_prefix("oscillating-sphere") {
+        return super::oscillating::validate(comm, name, rest, quick);
     }
     if let Some(rest) = name.strip_prefix("spheroid-stokes") {
         return super::spheroid::validate(comm, name, rest, quick);
