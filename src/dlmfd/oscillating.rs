@@ -44,7 +44,7 @@
 //! The coupling is first order in time for a moving body: during a step the
 //! constraint holds it at U(tⁿ) (`trajectory`), and the force lags the motion by
 //! about two steps (the phase error falls from −0.080 to −0.047 rad at 8 cells/D
-//! when dt goes from T/200 to T/400, 2.1 ω Δt of the change). Each resolution is
+//! when dt goes from T/200 to T/400: 2.1 ω (T/200 − T/400)). Each resolution is
 //! therefore run at dt = T/200 and T/400 and the coefficients extrapolated to
 //! dt → 0 as 2 C(T/400) − C(T/200); the gate (5 %, the issue's) is on those at
 //! 16 cells/D. Measured (one core, the closed 8 D box; errors against the exact):
@@ -62,7 +62,8 @@
 //! (600 and 1200 steps, 11 k and 31 k cells, 41 + 77 s and 130 + 233 s CPU.)
 //! Without the added-inertia term C_out is 36–46 % high at every resolution and
 //! step: the term is needed and of the right size. The fluid-moment form gives
-//! the same within 1 % (C_out −4.2 % at 16 cells/D, dt → 0).
+//! C_out within 1 % of it and C_in within 2.3 % (C_out −4.2 %, C_in −1.7 % at
+//! 16 cells/D, dt → 0): no better.
 
 use super::motion::fluid_moments;
 use super::setup::{from_text, Setup};
