@@ -479,10 +479,11 @@ impl Dlmfd {
             .collect();
         let all = comm.allgatherv(&mine);
         let mut ug: [Vec<Real>; 3] = std::array::from_fn(|c| all.chunks(3).map(|v| v[c]).collect());
+        let parts = at_end_of_step(&self.particles, flow.t);
         let target: [Vec<Real>; 3] = std::array::from_fn(|c| {
             b.points
                 .iter()
-                .map(|s| self.particles[s.particle].rigid_velocity(s.x)[c])
+                .map(|s| parts[s.particle].rigid_velocity(s.x)[c])
                 .collect()
         });
         let uz = solve_boundary(b, dt, &mut ug, &target, &mut self.mu, &self.params.uzawa);
@@ -508,7 +509,7 @@ impl Dlmfd {
         let mut mu_int = vec![[0.0; 3]; n_int];
         for (e, &(l, p)) in b.interior.iter().enumerate() {
             let x = flow.mesh.centre(l);
-            let w = self.particles[p].rigid_velocity(x);
+            let w = parts[p].rigid_velocity(x);
             let v = flow.mesh.volume(l);
             for c in 0..3 {
                 mu_int[e][c] = v * (w[c] - flow.u[c][l]) / dt;
@@ -694,6 +695,28 @@ pub fn check_particles(
     Ok(())
 }
 
+/// The particles with the rigid velocities the constraint imposes in a step that
+/// ends at `t`: an imposed particle on an oscillating path takes its U(t), ω(t)
+/// (the velocity its interior fluid must have at the end of the step, so that the
+/// multipliers and the fluid-inertia term ρ_f V ΔU/Δt of `Dlmfd::step` count the
+/// same change; the body stays where it was at the start of the step); the others,
+/// free ones included (their explicit coupling, `motion`), as they are.
+fn at_end_of_step(particles: &[Particle], t: Real) -> std::borrow::Cow<'_, [Particle]> {
+    let moving = |p: &Particle| {
+        p.motion == Motion::Imposed && p.trajectory.is_some_and(|tr| tr.oscillates())
+    };
+    if !particles.iter().any(moving) {
+        return std::borrow::Cow::Borrowed(particles);
+    }
+    let mut out = particles.to_vec();
+    for p in out.iter_mut().filter(|p| moving(p)) {
+        let tr = p.trajectory.expect("an oscillating path");
+        p.velocity = tr.velocity_at(t);
+        p.omega = tr.omega_at(t);
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 /// The direct-forcing stage, run by the flow step as its hook before the
 /// projection (see the module notes of `crate::dlmfd`): from the predicted cell
 /// velocity ũ = u** + Δt (a − C∇p_old) (C the projection's cell average), each
@@ -816,10 +839,11 @@ impl Forcing<'_> {
                 .map(|i| u[c][i] + dt * (self.body[c] - cgp[c][i]))
                 .collect()
         });
+        let parts = at_end_of_step(self.particles, self.time + dt);
         let target: [Vec<Real>; 3] = std::array::from_fn(|c| {
             b.points
                 .iter()
-                .map(|s| self.particles[s.particle].rigid_velocity(s.x)[c])
+                .map(|s| parts[s.particle].rigid_velocity(s.x)[c])
                 .collect()
         });
         let n_int = b.interior.len();
@@ -874,7 +898,7 @@ impl Forcing<'_> {
             }
             let mut mu_int = vec![[0.0; 3]; n_int];
             for (e, &(l, q)) in b.interior.iter().enumerate() {
-                let w = self.particles[q].rigid_velocity(mesh.centre(l));
+                let w = parts[q].rigid_velocity(mesh.centre(l));
                 let vol = mesh.volume(l);
                 for c in 0..3 {
                     f[c][l] = (w[c] - v[c][l]) / dt;

@@ -42,25 +42,28 @@
 //! ρ_f V dU/dt.
 //!
 //! The coupling is first order in time for a moving body: during a step the
-//! constraint holds it at U(tⁿ) (`trajectory`), and the force lags the motion by
-//! about two steps (the phase error falls from −0.080 to −0.047 rad at 8 cells/D
-//! when dt goes from T/200 to T/400: 2.1 ω (T/200 − T/400)). Each resolution is
+//! constraint holds it where it was at tⁿ with the velocity U(tⁿ⁺¹)
+//! (`trajectory`, `coupling::at_end_of_step`); the phase error still falls with
+//! dt (−0.042 to −0.028 rad at 8 cells/D from T/200 to T/400). Each resolution is
 //! therefore run at dt = T/200 and T/400 and the coefficients extrapolated to
 //! dt → 0 as 2 C(T/400) − C(T/200); the gate (5 %, the issue's) is on those at
 //! 16 cells/D. Measured (one core, the closed 8 D box; errors against the exact):
 //!
 //! ```text
 //!                     C_in     C_out    |F|      phase (rad)   C_out without ρ_f V dU/dt
-//! 8 cells/D  T/200   +2.0 %   −13.7 %  −3.8 %   −0.080        +36 %
-//!            T/400   +0.3 %    −9.5 %  −3.8 %   −0.047        +41 %
-//!            dt → 0  −2.6 %    −5.3 %  −3.6 %   −0.014        +45 %
-//! 16 cells/D T/200   +3.3 %   −10.6 %  −1.9 %   −0.069        +39 %
-//!            T/400   +0.9 %    −7.3 %  −2.2 %   −0.041        +43 %
-//!            dt → 0  −1.6 %    −3.9 %  −2.5 %   −0.012        +46 %
+//! 8 cells/D  T/200   −1.4 %    −9.7 %  −4.6 %   −0.042        +40 %
+//!            T/400   −2.1 %    −7.5 %  −4.2 %   −0.028        +42 %
+//!            dt → 0  −2.6 %    −5.3 %  −3.7 %   −0.014        +45 %
+//! 16 cells/D T/200   −0.2 %    −6.6 %  −2.7 %   −0.032        +43 %
+//!            T/400   −0.9 %    −5.3 %  −2.6 %   −0.022        +45 %
+//!            dt → 0  −1.6 %    −4.0 %  −2.6 %   −0.012        +46 %
 //! ```
 //!
-//! (600 and 1200 steps, 11 k and 31 k cells, 41 + 77 s and 130 + 233 s CPU.)
-//! Without the added-inertia term C_out is 36–46 % high at every resolution and
+//! With the constraint at U(tⁿ) instead (the first version), the force lagged
+//! the motion by about two steps: C_out −13.7 % (8 cells/D) and −10.6 %
+//! (16 cells/D) at T/200, the same limits dt → 0 within 0.1 %.
+//! (600 and 1200 steps, 12 k and 32 k cells, 46 + 88 s and 140 + 239 s CPU.)
+//! Without the added-inertia term C_out is 40–46 % high at every resolution and
 //! step: the term is needed and of the right size. The fluid-moment form gives
 //! C_out within 1 % of it and C_in within 2.3 % (C_out −4.2 %, C_in −1.7 % at
 //! 16 cells/D, dt → 0): no better.
@@ -410,8 +413,7 @@ fn coefficient_figures(
 
 /// `oscillating-sphere` (8 and 16 cells/D) or `oscillating-sphere-N` (N cells/D),
 /// each at the file's dt = T/200 and at T/400, and extrapolated to dt → 0 (the
-/// coupling is first order in time: the constraint holds the body at U(tⁿ)
-/// during the step); `--quick`: 4 cells/D at T/200 only, no gate.
+/// coupling is first order in time for a moving body); `--quick`: 4 cells/D at T/200 only, no gate.
 pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Report, DlmfdError> {
     let ns: Vec<u32> = match (rest, quick) {
         ("", true) => vec![4],

@@ -17,8 +17,11 @@
 //! exp((φ(tⁿ⁺¹) − φ(tⁿ))/2) (the exact quaternion update, `dem::particles::turn`):
 //! for a constant velocity, the centre advances by U Δt and the orientation by the
 //! turn ω Δt each step. During a step the constraint holds the body where it was
-//! at tⁿ with the rigid velocity U(tⁿ) + ω(tⁿ) × r (the explicit treatment of the
-//! free particles, `motion`).
+//! at tⁿ with the rigid velocity of the end of the step, U(tⁿ⁺¹) + ω(tⁿ⁺¹) × r
+//! (`coupling::at_end_of_step`: the velocity its interior fluid must reach, so
+//! that the multipliers and the fluid-inertia term below count the same change;
+//! with U(tⁿ) the force lagged the motion by about two steps, C_out of
+//! `oscillating` −13.7 % at 8 cells/D and T/200 steps against −9.7 % now).
 //!
 //! The hydrodynamic force on such a particle adds to the multipliers' the rate of
 //! change of the momentum of the fluid inside it (Breugem 2012, JCP 231:4469, eq.
