@@ -477,11 +477,7 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
             ));
         }
     }
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 #[cfg(test)]

@@ -369,11 +369,7 @@ pub fn validate(
         "reported",
         cost,
     ));
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 #[cfg(test)]

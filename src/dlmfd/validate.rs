@@ -345,11 +345,7 @@ pub fn run(
             }
         }
     }
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 /// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
@@ -478,11 +474,7 @@ fn ten_cate(
         )
         .map_err(|e| output_error(&path, e))?;
     }
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 /// `cubic-array` (surface levels 4, 5, 6) or `cubic-array-L`; `--quick`: c = 0.064
@@ -557,11 +549,7 @@ fn cubic_array(
             figures.push(info("uzawa iterations per step", r.uzawa_per_step));
         }
     }
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 /// `sphere-drag-curve`: C_D at Re 10..200 beside Clift's curve (reported, no gate:
@@ -629,9 +617,5 @@ fn drag_curve(
         )
         .map_err(|e| output_error(&path, e))?;
     }
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }

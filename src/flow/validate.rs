@@ -87,6 +87,17 @@ pub struct Report {
     pub figures: Vec<Figure>,
 }
 
+impl Report {
+    /// The report `name` of `figures`, passing when every figure passes.
+    pub fn of(name: &str, figures: Vec<Figure>) -> Report {
+        Report {
+            name: name.into(),
+            pass: figures.iter().all(|f| f.pass),
+            figures,
+        }
+    }
+}
+
 impl std::fmt::Display for Report {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
@@ -139,11 +150,7 @@ pub fn run(comm: &Comm, name: &str, quick: bool) -> Result<Report, crate::Error>
             )))
         }
     };
-    Ok(Report {
-        name: name.into(),
-        pass: figures.iter().all(|f| f.pass),
-        figures,
-    })
+    Ok(Report::of(name, figures))
 }
 
 /// The validation cases' files in `cases/`, compiled in: a validation runs what
