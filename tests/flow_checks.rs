@@ -178,6 +178,7 @@ fn adaptation_conserves_momentum_and_follows_the_vortices() {
         tolerance: 0.02,
         min_level: 2,
         max_level: 5,
+        wavelet_max_level: 5,
     };
     let st = flow
         .adapt(&c, &ap, |_| None)
@@ -197,6 +198,67 @@ fn adaptation_conserves_momentum_and_follows_the_vortices() {
     // and the flow still steps, divergence-free
     let s = flow.advance(&c, &mut NoHooks).unwrap();
     assert!(s.divergence_after <= 1e-8 * s.divergence_before * 1.0001);
+}
+
+/// Expected (the criterion's definition): with the wavelet criterion capped one
+/// level below `max_level`, the vortices refine to the cap and no further, and
+/// only a geometric target takes cells past it, exactly where it asks.
+#[test]
+fn the_wavelet_cap_stops_the_wake_below_the_targets_level() {
+    use octograin::flow::AdaptParams;
+    let c = Comm::Serial;
+    let d = box_domain([true; 3]);
+    let tree = Tree::uniform(d.clone(), 3);
+    let k = 2.0 * std::f64::consts::PI;
+    let tg = move |x: [f64; 3]| {
+        [
+            (k * x[0]).sin() * (k * x[1]).cos() + 0.3,
+            -(k * x[0]).cos() * (k * x[1]).sin(),
+            0.1 * (k * x[2]).sin(),
+        ]
+    };
+    let mut flow = Flow::new(
+        &c,
+        tree.clone(),
+        Partition::uniform(&tree, 1),
+        Boundaries::walls(&d),
+        FlowParams::default(),
+        tg,
+    )
+    .unwrap();
+    let ap = AdaptParams {
+        tolerance: 0.002,
+        min_level: 2,
+        max_level: 5,
+        wavelet_max_level: 4,
+    };
+    // the target: level 5 in the corner cell of level 2 at the origin
+    let corner = |key: Key| {
+        let x = d.cell_centre(key);
+        (x.iter().all(|&v| v < d.root_size() / 4.0)).then_some(5)
+    };
+    for _ in 0..3 {
+        flow.adapt(&c, &ap, corner).unwrap();
+    }
+    flow.tree.validate().unwrap();
+    let levels: Vec<(u8, bool)> = (0..flow.tree.len())
+        .map(|i| {
+            let key = flow.tree.key(i);
+            (key.level(), corner(key).is_some())
+        })
+        .collect();
+    assert!(
+        levels.iter().any(|&(l, inside)| l == 4 && !inside),
+        "the cap is reached"
+    );
+    assert!(
+        levels.iter().all(|&(l, inside)| l <= 4 || inside),
+        "only the target passes it"
+    );
+    assert!(levels
+        .iter()
+        .filter(|&&(_, inside)| inside)
+        .all(|&(l, _)| l == 5));
 }
 
 /// Expected (exact mass balance): with an inlet and an outflow, the projected face

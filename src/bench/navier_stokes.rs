@@ -101,6 +101,7 @@ pub fn measure_adaptive(
                     tolerance: a.tolerance,
                     min_level: a.min,
                     max_level: a.max,
+                    wavelet_max_level: a.max,
                 };
                 let t = Instant::now();
                 flow.adapt(comm, &p, |_| None)?;

@@ -92,6 +92,9 @@ pub struct RefineSurfaceSpec {
     pub shell: Real,
     /// Cells of each coarser level before the next coarsening.
     pub grading: Real,
+    /// Cells per diameter the wavelet criterion may refine the wake to (a power
+    /// of two ≤ `cells_per_diameter`); 0: the surface's.
+    pub wake_cells_per_diameter: u32,
 }
 
 impl Default for RefineSurfaceSpec {
@@ -107,6 +110,7 @@ impl Default for RefineSurfaceSpec {
             cells_per_diameter: 0,
             shell: r.shell,
             grading: r.grading,
+            wake_cells_per_diameter: 0,
         }
     }
 }

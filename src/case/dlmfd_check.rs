@@ -82,6 +82,13 @@ pub(crate) fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseE
     )?;
     c.positive("dlmfd.refine.shell", r.shell)?;
     c.positive("dlmfd.refine.grading", r.grading)?;
+    let w = r.wake_cells_per_diameter;
+    c.ensure(
+        w == 0 || (n > 0 && w <= n && w.is_power_of_two()),
+        "dlmfd.refine.wake_cells_per_diameter",
+        w,
+        None,
+    )?;
     let w = &d.wall_contact;
     c.ensure(
         w.contact_time.is_finite() && w.contact_time >= 0.0,

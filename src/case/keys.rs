@@ -162,6 +162,7 @@ pub const KEYS: &[KeyDoc] = &[
     k("dlmfd.refine.cells_per_diameter", "cells across the smallest particle's diameter (volume-equivalent for a non-sphere): sets the surface level", "0 (the surface level is mesh.max_level)", "0, or a power of two in 4..=256 whose level lies in mesh.level..=16 (mesh.max_level then left out or equal)"),
     k("dlmfd.refine.shell", "half-width of the finest shell around each surface, in surface cells", "3.0", "finite, > 0"),
     k("dlmfd.refine.grading", "cells of each coarser level before the next coarsening", "4.0", "finite, > 0"),
+    k("dlmfd.refine.wake_cells_per_diameter", "cells per diameter the wavelet criterion may refine the wake to (the surface shell and its grading keep theirs)", "0 (the surface's)", "0, or a power of two <= dlmfd.refine.cells_per_diameter (which must then be set)"),
     k("dlmfd.wall_contact.contact_time", "contact duration of a free particle against a bounded side (s)", "0.0 (no contacts)", "finite, >= 0"),
     k("dlmfd.wall_contact.restitution", "normal restitution coefficient of the wall contacts", "0.9", "0 < e <= 1"),
     k("dlmfd.wall_contact.range_cells", "the contact starts at this gap, in surface cells (Glowinski's safety zone)", "0.0", "0..=4"),

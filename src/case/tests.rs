@@ -959,3 +959,28 @@ fn dlmfd_mesh_max_level_must_match_cells_per_diameter() {
         "{e}"
     );
 }
+
+#[test]
+fn dlmfd_wake_cap_maps_below_the_surface_and_refuses_a_finer_wake() {
+    // reference: the key's rule (keys.rs): 0 or a power of two <= cells_per_diameter
+    let text = FULL_DLMFD.replace(
+        "grading = 3.0",
+        "grading = 3.0\nwake_cells_per_diameter = 4",
+    );
+    let case = parse(&text, "cases/dlmfd.toml").unwrap();
+    let s = crate::dlmfd::setup::build(&case, "cases/dlmfd.toml").unwrap();
+    // 8 cells/D at the surface, 4 in the wake: one level below
+    assert_eq!(s.adapt.max_level, s.refine.max_level);
+    assert_eq!(s.adapt.wavelet_max_level + 1, s.refine.max_level);
+    let full = parse(FULL_DLMFD, "cases/dlmfd.toml").unwrap();
+    let s = crate::dlmfd::setup::build(&full, "cases/dlmfd.toml").unwrap();
+    assert_eq!(s.adapt.wavelet_max_level, s.refine.max_level);
+    for bad in ["16", "6"] {
+        let e = err(&FULL_DLMFD.replace(
+            "grading = 3.0",
+            &format!("grading = 3.0\nwake_cells_per_diameter = {bad}"),
+        ));
+        assert_eq!(e.key(), Some("dlmfd.refine.wake_cells_per_diameter"), "{e}");
+        assert!(e.to_string().contains(bad), "{e}");
+    }
+}

@@ -10,7 +10,10 @@
 //!
 //! The surface level is `SurfaceRefine::for_diameter` of `dlmfd.refine.
 //! cells_per_diameter` across the smallest particle (its volume-equivalent
-//! diameter for a non-sphere), or `mesh.max_level` when that key is 0. With
+//! diameter for a non-sphere), or `mesh.max_level` when that key is 0; the
+//! wavelet criterion refines the wake up to `dlmfd.refine.wake_cells_per_diameter`
+//! (0: the surface's), so a thin boundary layer need not drag the whole wake to
+//! its level. With
 //! `dlmfd.velocity_scale` = U_s > 0 the step is capped at cfl · h / U_s at the
 //! surface cell size h: a fluid at rest gives the CFL rule nothing to go on, and
 //! U_s says how fast it will soon move (ten Cate's gravitational scale
@@ -261,10 +264,17 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
         let h = domain.cell_size(refine.max_level);
         flow.dt_max = flow.dt_max.min(f.cfl * h / d.velocity_scale);
     }
+    // the wake's cap: log2(surface / wake cells per D) levels below the surface
+    let wake = d.refine.wake_cells_per_diameter;
+    let below = match wake {
+        0 => 0,
+        w => (d.refine.cells_per_diameter / w).trailing_zeros() as u8,
+    };
     let adapt = AdaptParams {
         tolerance: f.adapt.tolerance,
         min_level,
         max_level: refine.max_level,
+        wavelet_max_level: refine.max_level.saturating_sub(below).max(min_level),
     };
     Ok(Setup {
         bc: flow_setup::boundaries(&domain, &f.sides),

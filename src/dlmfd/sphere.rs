@@ -125,6 +125,8 @@ pub struct SphereRun {
     pub t_min: Real,
     /// mean over this many final time units (0: the last value)
     pub average: Real,
+    /// the wake's cells per D when capped below the surface's (0: not capped)
+    pub wake_cells_per_d: u32,
     /// the start-up spin that breaks the wake's symmetry (Re ≥ 210)
     pub kick: Option<Kick>,
     /// a run started from another resolution's checkpoint (`--from`) first gets
@@ -186,6 +188,7 @@ impl SphereRun {
             steady: 2e-4,
             t_min: 5.0,
             average: 0.0,
+            wake_cells_per_d: 0,
             // Johnson & Patel's first bifurcation is at Re 210 (`wake.rs`)
             kick: (re >= 210.0).then_some(Kick {
                 omega: 0.2,
@@ -230,7 +233,7 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
 impl SphereRun {
     /// What a checkpoint of this run must match (`session`).
     pub fn describe(&self) -> String {
-        format!(
+        let d = format!(
             "{}, {} cells/D, t_end {}, t_min {}, steady {}, average {}, kick {:?}",
             self.flow_key(),
             self.cells_per_d,
@@ -239,7 +242,30 @@ impl SphereRun {
             self.steady,
             self.average,
             self.kick
-        )
+        );
+        match self.wake_cells_per_d {
+            0 => d,
+            m => format!("{d}, wake {m} cells/D"),
+        }
+    }
+
+    /// Let the wavelet criterion refine the wake only to `cells` per D, a power
+    /// of two below the surface's `cells_per_d` (the surface shell and its grading
+    /// keep their levels): at 32–64 cells/D most cells would otherwise be wake
+    /// cells at the surface level (Re 300, 32 cells/D: 62 % of 408k).
+    pub fn cap_wake(&mut self, cells: u32) -> Result<(), DlmfdError> {
+        if !(cells.is_power_of_two() && cells < self.cells_per_d) {
+            return Err(DlmfdError::Param {
+                what: "wake cells per diameter (-wakeM)",
+                value: cells as Real,
+                allowed: "a power of two below the surface's cells per diameter",
+            });
+        }
+        let below = (self.cells_per_d / cells).trailing_zeros() as u8;
+        let a = &mut self.setup.adapt;
+        a.wavelet_max_level = a.max_level.saturating_sub(below).max(a.min_level);
+        self.wake_cells_per_d = cells;
+        Ok(())
     }
 }
 

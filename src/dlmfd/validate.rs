@@ -8,7 +8,8 @@
 //! accurate. The study runs in the wide box (`SphereBox::Wide`: Clift's drag is for
 //! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
 //! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
-//! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box.
+//! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box;
+//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`).
 //!
 //! Every validation starts from its case file in `cases/` (`dlmfd_sphere_reRE`,
 //! `dlmfd_ten_cate_eN`, `dlmfd_cubic_array`, built in), changed only in its
@@ -211,18 +212,26 @@ pub fn run(
         DlmfdError::Param {
         what: "validation case",
         value: Real::NAN,
-        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter",
+        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter)",
     }
     };
     let rest = name.strip_prefix("sphere-re").ok_or_else(bad)?;
     // the study runs in the wide box (Clift is unbounded flow), `-N` in the Gerris
     // deck's box (the side-by-side), `-wide-N` one resolution of the study
-    let (re_s, single, wide) = match rest.split_once('-') {
+    // and `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`)
+    let resolution = |s: &str| -> Result<(u32, u32), DlmfdError> {
+        let (n, m) = match s.split_once("-wake") {
+            Some((n, m)) => (n, m.parse::<u32>().map_err(|_| bad())?),
+            None => (s, 0),
+        };
+        Ok((n.parse::<u32>().map_err(|_| bad())?, m))
+    };
+    let (re_s, single, wide, wake) = match rest.split_once('-') {
         Some((a, b)) => match b.strip_prefix("wide-") {
-            Some(n) => (a, Some(n.parse::<u32>().map_err(|_| bad())?), true),
-            None => (a, Some(b.parse::<u32>().map_err(|_| bad())?), false),
+            Some(n) => (a, Some(resolution(n)?.0), true, resolution(n)?.1),
+            None => (a, Some(resolution(b)?.0), false, resolution(b)?.1),
         },
-        None => (rest, None, !quick),
+        None => (rest, None, !quick, 0),
     };
     let re: Real = match re_s {
         "20" => 20.0,
@@ -267,6 +276,9 @@ pub fn run(
             SphereBox::Gerris
         };
         let mut case = SphereRun::new(re, n, sphere_box)?;
+        if wake > 0 {
+            case.cap_wake(wake)?;
+        }
         if quick {
             case.t_end = 6.0;
             case.t_min = 3.0;

@@ -3,7 +3,10 @@
 //! difference between a velocity component and its linear interpolation from the
 //! neighbours, |u_L − 2u + u_R|/2 on each axis — exceeds the tolerance is refined;
 //! below tolerance/1.5 it may coarsen; geometric targets (e.g. a particle surface)
-//! raise the level further. Cell fields are moved conservatively (momentum is
+//! raise the level further. The wavelet criterion refines up to `wavelet_max_level`
+//! (Basilisk's `maxlevel` argument), the geometric targets up to `max_level`: a
+//! wake followed at a coarser level than the surface that sheds it. A cell above
+//! `wavelet_max_level` that no target holds there coarsens. Cell fields are moved conservatively (momentum is
 //! conserved to round-off), the face velocities are rebuilt from the cells and
 //! projected, and the work is repartitioned.
 
@@ -23,6 +26,8 @@ pub struct AdaptParams {
     pub tolerance: Real,
     pub min_level: u8,
     pub max_level: u8,
+    /// the finest level the wavelet criterion asks for (≤ max_level)
+    pub wavelet_max_level: u8,
 }
 
 /// What an adapt did.
@@ -85,8 +90,10 @@ impl Flow {
                 let k = self.mesh.keys[i];
                 let geo = target(k);
                 let l = k.level();
-                let want_fine = w[i] > params.tolerance || geo.is_some_and(|g| l < g);
-                let may_coarsen = w[i] < params.tolerance / 1.5 && geo.is_none_or(|g| l > g);
+                let cap = params.wavelet_max_level;
+                let want_fine = (w[i] > params.tolerance && l < cap) || geo.is_some_and(|g| l < g);
+                let may_coarsen =
+                    (w[i] < params.tolerance / 1.5 || l > cap) && geo.is_none_or(|g| l > g);
                 if want_fine && l < params.max_level {
                     1
                 } else if may_coarsen && l > params.min_level {

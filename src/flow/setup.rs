@@ -90,6 +90,7 @@ pub fn adapt_params(case: &Case, f: &FlowSpec) -> AdaptParams {
         tolerance: f.adapt.tolerance,
         min_level: case.mesh.level,
         max_level: case.mesh.max_level,
+        wavelet_max_level: case.mesh.max_level,
     }
 }
 
