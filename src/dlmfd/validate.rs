@@ -20,6 +20,10 @@
 //! checkpoint in DIR (`session`: `DIR/sphere-re500-16.dlmfd.ckpt.h5`, ...), written
 //! every `--checkpoint-minutes` of wall time or `--checkpoint-steps` steps, and
 //! the same command resumes from it, with the same bits as an uninterrupted run.
+//! The studies from Re 250 up then chain their resolutions: the 16 cells/D run
+//! starts from the 8's final checkpoint and the 32 from the 16's (`--from`: 10 D/U
+//! to adjust, then the run's own stop rule), the Re 300–1000 studies taking
+//! 120 + 2 × 50 D/U instead of 3 × 120.
 
 use super::session::Checkpointing;
 use super::sphere::{run_checkpointed as run_sphere, SphereBox, SphereRun};
@@ -302,7 +306,13 @@ pub fn run(
             Some(_) => name.to_string(),
             None => format!("{name}-{n}"),
         });
-        let r = run_sphere(comm, &case, ck, &file)?;
+        // the long studies (Re ≥ 250, 120–200 D/U from rest) chain their resolutions
+        // when checkpointed: each finer run starts from the coarser one's final
+        // checkpoint (`--from`), so only the first pays for the start-up
+        let coarser = (single.is_none() && re >= 250.0 && i > 0)
+            .then(|| stem(format!("{name}-{}", resolutions[i - 1])));
+        let chained = chain(ck, coarser.as_deref());
+        let r = run_sphere(comm, &case, chained.as_ref().or(ck), &file)?;
         let tag = format!("{name} {n} cells/D");
         figures.push(figure(
             tag.clone(),
@@ -363,6 +373,19 @@ pub fn run(
 /// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
 /// per D); `--quick`: 6 cells per D for 0.25 s, the start of the fall only (the
 /// rank test), no gate.
+/// The plan of a chained study's finer run: `ck` starting from the final
+/// checkpoint of the `coarser` run (its stem) in the same folder; None (no
+/// chain) without a plan, without a coarser run, or when `--from` already names
+/// the start.
+fn chain(ck: Option<&Checkpointing>, coarser: Option<&str>) -> Option<Checkpointing> {
+    let c = ck.filter(|c| c.from.is_none())?;
+    let from = super::session::Session::new(Some(c), coarser?, String::new());
+    Some(Checkpointing {
+        from: Some(from.path().to_path_buf()),
+        ..c.clone()
+    })
+}
+
 fn ten_cate(
     comm: &Comm,
     name: &str,
@@ -630,4 +653,32 @@ fn drag_curve(
         .map_err(|e| output_error(&path, e))?;
     }
     Ok(Report::of(name, figures))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_chained_run_starts_from_the_file_its_coarser_run_writes() {
+        // reference: exact (the file `Session` writes for the coarser stem)
+        let ck = Checkpointing {
+            dir: "ck".into(),
+            minutes: 8.0,
+            steps: 0,
+            stop_after: 0,
+            from: None,
+        };
+        let c = chain(Some(&ck), Some("sphere-re500-8")).unwrap();
+        let written =
+            super::super::session::Session::new(Some(&ck), "sphere-re500-8", String::new());
+        assert_eq!(c.from.as_deref(), Some(written.path()));
+        assert_eq!((c.dir.clone(), c.minutes), (ck.dir.clone(), ck.minutes));
+        assert!(chain(Some(&ck), None).is_none() && chain(None, Some("x")).is_none());
+        let given = Checkpointing {
+            from: Some("other.h5".into()),
+            ..ck
+        };
+        assert!(chain(Some(&given), Some("sphere-re500-8")).is_none());
+    }
 }
