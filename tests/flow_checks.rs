@@ -139,12 +139,9 @@ fn projection_leaves_the_faces_divergence_free_on_an_adapted_mesh() {
     }
 }
 
-/// Expected: the conservative remap keeps ∫u dV through refinement and coarsening
-/// to round-off (restriction averages, prolongation offsets integrate to zero).
-#[test]
-fn adaptation_conserves_momentum_and_follows_the_vortices() {
-    use octograin::flow::AdaptParams;
-    let c = Comm::Serial;
+/// Periodic Taylor–Green vortices (plus a drift) on a uniform level-3 tree of
+/// the unit box: a field the wavelet criterion refines.
+fn vortices(c: &Comm) -> Flow {
     let d = box_domain([true; 3]);
     let tree = Tree::uniform(d.clone(), 3);
     let k = 2.0 * std::f64::consts::PI;
@@ -160,15 +157,17 @@ fn adaptation_conserves_momentum_and_follows_the_vortices() {
         tolerance: 1e-8,
         ..FlowParams::default()
     };
-    let mut flow = Flow::new(
-        &c,
-        tree.clone(),
-        Partition::uniform(&tree, 1),
-        Boundaries::walls(&d),
-        params,
-        tg,
-    )
-    .unwrap();
+    let part = Partition::uniform(&tree, 1);
+    Flow::new(c, tree, part, Boundaries::walls(&d), params, tg).unwrap()
+}
+
+/// Expected: the conservative remap keeps ∫u dV through refinement and coarsening
+/// to round-off (restriction averages, prolongation offsets integrate to zero).
+#[test]
+fn adaptation_conserves_momentum_and_follows_the_vortices() {
+    use octograin::flow::AdaptParams;
+    let c = Comm::Serial;
+    let mut flow = vortices(&c);
     let momentum = |f: &Flow| -> [f64; 3] {
         let m = &f.mesh;
         std::array::from_fn(|a| (0..f.n_own()).map(|i| m.volume(i) * f.u[a][i]).sum::<f64>())
@@ -207,25 +206,8 @@ fn adaptation_conserves_momentum_and_follows_the_vortices() {
 fn the_wavelet_cap_stops_the_wake_below_the_targets_level() {
     use octograin::flow::AdaptParams;
     let c = Comm::Serial;
-    let d = box_domain([true; 3]);
-    let tree = Tree::uniform(d.clone(), 3);
-    let k = 2.0 * std::f64::consts::PI;
-    let tg = move |x: [f64; 3]| {
-        [
-            (k * x[0]).sin() * (k * x[1]).cos() + 0.3,
-            -(k * x[0]).cos() * (k * x[1]).sin(),
-            0.1 * (k * x[2]).sin(),
-        ]
-    };
-    let mut flow = Flow::new(
-        &c,
-        tree.clone(),
-        Partition::uniform(&tree, 1),
-        Boundaries::walls(&d),
-        FlowParams::default(),
-        tg,
-    )
-    .unwrap();
+    let mut flow = vortices(&c);
+    let d = flow.tree.domain().clone();
     let ap = AdaptParams {
         tolerance: 0.002,
         min_level: 2,
