@@ -264,27 +264,28 @@ fn build_solvers(
         ..Params::default()
     };
     let one = |_x: Vec3| 1.0;
-    let mut solvers: Vec<([Side; FACES], Multigrid)> = Vec::new();
-    let mut solver_for = |sides: [Side; FACES]| -> usize {
-        if let Some(k) = solvers.iter().position(|(s, _)| *s == sides) {
-            return k;
-        }
-        let problem = Problem {
+    // the distinct side sets: the pressure's, then each velocity component's
+    let mut sets: Vec<[Side; FACES]> = Vec::new();
+    let mut index_of = |sides: [Side; FACES]| -> usize {
+        sets.iter().position(|s| *s == sides).unwrap_or_else(|| {
+            sets.push(sides);
+            sets.len() - 1
+        })
+    };
+    let pressure = index_of(std::array::from_fn(|f| bc.pressure(f)));
+    let velocity: [usize; 3] =
+        std::array::from_fn(|c| index_of(std::array::from_fn(|f| bc.velocity(f, c).0)));
+    let problems: Vec<Problem> = sets
+        .iter()
+        .map(|&sides| Problem {
             beta: &one,
             lambda: 0.0,
             sides,
             boundary_value: None,
-        };
-        solvers.push((
-            sides,
-            Multigrid::new(comm, tree, part, &problem, mgp.clone()),
-        ));
-        solvers.len() - 1
-    };
-    let pressure = solver_for(std::array::from_fn(|f| bc.pressure(f)));
-    let velocity: [usize; 3] =
-        std::array::from_fn(|c| solver_for(std::array::from_fn(|f| bc.velocity(f, c).0)));
-    (solvers, pressure, velocity)
+        })
+        .collect();
+    let built = Multigrid::for_sides(comm, tree, part, &problems, mgp);
+    (sets.into_iter().zip(built).collect(), pressure, velocity)
 }
 
 impl Flow {

@@ -8,7 +8,7 @@
 //! faces) keep six neighbour indices and coefficients, cells at level jumps a
 //! compressed sparse row.
 
-use super::stencil::{row, Side};
+use super::stencil::{row, Row, Side};
 use crate::math::{Real, Vec3, FACES};
 use crate::octree::{Key, Tree, MAX_LEVEL};
 use crate::parallel::{Comm, Exchange, Layout, Partition};
@@ -119,6 +119,24 @@ pub(super) fn build(
     lambda: Real,
     sides: &[Side; FACES],
 ) -> Vec<Level> {
+    let mut all = build_for_sides(comm, tree, part, beta, lambda, &[*sides]);
+    all.pop().expect("one hierarchy per side set")
+}
+
+/// `build` for several side sets on the same tree (the pressure and the velocity
+/// components of one flow): the level trees, the transfer maps, the colours and
+/// the rows of cells away from the domain's sides — the neighbour searches that
+/// dominate the build — are computed once and shared; only the rows of cells on
+/// a side whose condition differs are recomputed. Each hierarchy has the bits
+/// `build` gives it alone.
+pub(super) fn build_for_sides(
+    comm: &Comm,
+    tree: &Tree,
+    part: &Partition,
+    beta: &(dyn Fn(Vec3) -> Real + Sync),
+    lambda: Real,
+    sides: &[[Side; FACES]],
+) -> Vec<Vec<Level>> {
     let rank = comm.rank();
     // the level trees, finest first
     let mut trees = vec![tree.clone()];
@@ -147,120 +165,178 @@ pub(super) fn build(
             v
         })
         .collect();
-    let mut levels = Vec::with_capacity(nl);
+    let mut out: Vec<Vec<Level>> = sides.iter().map(|_| Vec::with_capacity(nl)).collect();
     for (li, t) in trees.iter().enumerate() {
         let (lo, hi) = part.range(t.leaves(), rank);
-        let rows: Vec<_> = {
-            use rayon::prelude::*;
-            (lo..hi)
-                .into_par_iter()
-                .map(|i| row(t, i, beta, 0.0, sides))
-                .collect()
-        };
-        // what this rank reads: stencil columns, children of owned coarse cells on
-        // this level (restriction), parents of owned cells on the coarser level
-        let mut needs: Vec<usize> = rows
-            .iter()
-            .flat_map(|r| r.entries.iter().map(|e| e.0).chain(r.reps))
+        use rayon::prelude::*;
+        let colours: Vec<u8> = (0..t.len())
+            .into_par_iter()
+            .map(|g| colour(t, t.key(g)) as u8)
             .collect();
-        if li + 1 < nl {
-            let (clo, chi) = part.range(trees[li + 1].leaves(), rank);
-            for &(s, n) in &maps[li][clo..chi] {
-                needs.extend(s..s + n);
-            }
+        let first: Vec<Row> = (lo..hi)
+            .into_par_iter()
+            .map(|i| row(t, i, beta, 0.0, &sides[0]))
+            .collect();
+        for (si, sd) in sides.iter().enumerate() {
+            // a row differs from the first side set's only through a domain side
+            // (its face representative is the cell itself) whose condition differs
+            let rows: Vec<Row> = first
+                .par_iter()
+                .enumerate()
+                .map(|(m, r)| {
+                    let i = lo + m;
+                    let differs = (0..FACES).any(|f| r.reps[f] == i && sd[f] != sides[0][f]);
+                    if si > 0 && differs {
+                        row(t, i, beta, 0.0, sd)
+                    } else {
+                        r.clone()
+                    }
+                })
+                .collect();
+            let lev = level_from_rows(
+                comm,
+                part,
+                &trees,
+                &maps,
+                li,
+                (lo, hi),
+                &rows,
+                &colours,
+                lambda,
+            );
+            out[si].push(lev);
         }
-        if li > 0 {
-            // parents of owned fine cells on this (coarser) level
-            let (flo, fhi) = part.range(trees[li - 1].leaves(), rank);
-            let map = &maps[li - 1];
-            let first = map.partition_point(|&(s, n)| s + n <= flo);
-            let mut c = first;
-            while c < map.len() && map[c].0 < fhi {
-                needs.push(c);
-                c += 1;
-            }
+    }
+    for levels in out.iter_mut() {
+        link_levels(levels, &trees, &maps);
+    }
+    out
+}
+
+/// Level `li` of the hierarchy from its owned rows (global indices `lo..hi`):
+/// the ghost layer it reads, its rows packed (isotropic, regular, sparse), the
+/// colour classes of the smoother and the restriction offsets.
+#[allow(clippy::too_many_arguments)]
+fn level_from_rows(
+    comm: &Comm,
+    part: &Partition,
+    trees: &[Tree],
+    maps: &[Vec<(usize, usize)>],
+    li: usize,
+    (lo, hi): (usize, usize),
+    rows: &[Row],
+    colours: &[u8],
+    lambda: Real,
+) -> Level {
+    let rank = comm.rank();
+    let nl = trees.len();
+    let t = &trees[li];
+    // what this rank reads: stencil columns, children of owned coarse cells on
+    // this level (restriction), parents of owned cells on the coarser level
+    let mut needs: Vec<usize> = rows
+        .iter()
+        .flat_map(|r| r.entries.iter().map(|e| e.0).chain(r.reps))
+        .collect();
+    if li + 1 < nl {
+        let (clo, chi) = part.range(trees[li + 1].leaves(), rank);
+        for &(s, n) in &maps[li][clo..chi] {
+            needs.extend(s..s + n);
         }
-        let (layout, exchange) = Exchange::build(comm, part, t.leaves(), needs);
-        let nloc = layout.n_local();
-        let loc = |g: usize| layout.local(g).expect("stencil column in ghost layer") as u32;
-        let mut lev = Level {
-            n_global: t.len(),
-            level: (0..nloc).map(|l| t.level(layout.global(l))).collect(),
-            size_of_level: std::array::from_fn(|l| tree.domain().cell_size(l as u8)),
-            nbr: Vec::with_capacity(hi - lo),
-            coef: Vec::new(),
-            coef1: Vec::with_capacity(hi - lo),
-            diag: Vec::with_capacity(hi - lo),
-            lambda,
-            row_kind: Vec::with_capacity(hi - lo),
-            irr_off: vec![0],
-            irr_col: Vec::new(),
-            irr_coef: Vec::new(),
-            safe: [Vec::new(), Vec::new()],
-            deferred: [Vec::new(), Vec::new()],
-            restrict_off: Vec::new(),
-            restrict_src: Vec::new(),
-            parent: Vec::new(),
-            octant: Vec::new(),
-            dirichlet: Vec::new(),
-            x: vec![0.0; nloc],
-            b: vec![0.0; nloc],
-            r: vec![0.0; nloc],
-            layout: Layout::default(),
-            exchange: Exchange::default(),
-        };
-        for (m, rw) in rows.iter().enumerate() {
-            let g = lo + m;
-            lev.diag.push(rw.diag);
-            lev.nbr.push(rw.reps.map(&loc));
-            let iso = rw.regular
-                && rw
-                    .entries
-                    .iter()
-                    .all(|e| e.1 == rw.entries[0].1 && e.0 != g);
-            if iso {
-                lev.row_kind.push(ISOTROPIC + lev.coef1.len() as u32);
-                lev.coef1.push(rw.entries[0].1);
-            } else if rw.regular {
-                lev.row_kind.push(lev.coef.len() as u32);
-                lev.coef.push(std::array::from_fn(|f| rw.entries[f].1));
-            } else {
-                lev.row_kind.push(SPARSE + (lev.irr_off.len() - 1) as u32);
-                for &(k, w) in &rw.entries {
-                    lev.irr_col.push(loc(k));
-                    lev.irr_coef.push(w);
-                }
-                lev.irr_off.push(lev.irr_col.len() as u32);
-            }
-            if li == 0 {
-                for &(x, c) in &rw.dirichlet {
-                    lev.dirichlet.push((m as u32, x, c));
-                }
-            }
-            let me = colour(t, t.key(g));
-            let same = rw
+    }
+    if li > 0 {
+        // parents of owned fine cells on this (coarser) level
+        let (flo, fhi) = part.range(trees[li - 1].leaves(), rank);
+        let map = &maps[li - 1];
+        let first = map.partition_point(|&(s, n)| s + n <= flo);
+        let mut c = first;
+        while c < map.len() && map[c].0 < fhi {
+            needs.push(c);
+            c += 1;
+        }
+    }
+    let (layout, exchange) = Exchange::build(comm, part, t.leaves(), needs);
+    let nloc = layout.n_local();
+    let loc = |g: usize| layout.local(g).expect("stencil column in ghost layer") as u32;
+    let mut lev = Level {
+        n_global: t.len(),
+        level: (0..nloc).map(|l| t.level(layout.global(l))).collect(),
+        size_of_level: std::array::from_fn(|l| t.domain().cell_size(l as u8)),
+        nbr: Vec::with_capacity(hi - lo),
+        coef: Vec::new(),
+        coef1: Vec::with_capacity(hi - lo),
+        diag: Vec::with_capacity(hi - lo),
+        lambda,
+        row_kind: Vec::with_capacity(hi - lo),
+        irr_off: vec![0],
+        irr_col: Vec::new(),
+        irr_coef: Vec::new(),
+        safe: [Vec::new(), Vec::new()],
+        deferred: [Vec::new(), Vec::new()],
+        restrict_off: Vec::new(),
+        restrict_src: Vec::new(),
+        parent: Vec::new(),
+        octant: Vec::new(),
+        dirichlet: Vec::new(),
+        x: vec![0.0; nloc],
+        b: vec![0.0; nloc],
+        r: vec![0.0; nloc],
+        layout: Layout::default(),
+        exchange: Exchange::default(),
+    };
+    for (m, rw) in rows.iter().enumerate() {
+        let g = lo + m;
+        lev.diag.push(rw.diag);
+        lev.nbr.push(rw.reps.map(&loc));
+        let iso = rw.regular
+            && rw
                 .entries
                 .iter()
-                .any(|&(k, w)| k != g && w != 0.0 && colour(t, t.key(k)) == me);
-            if same {
-                lev.deferred[me].push(m as u32);
-            } else {
-                lev.safe[me].push(m as u32);
+                .all(|e| e.1 == rw.entries[0].1 && e.0 != g);
+        if iso {
+            lev.row_kind.push(ISOTROPIC + lev.coef1.len() as u32);
+            lev.coef1.push(rw.entries[0].1);
+        } else if rw.regular {
+            lev.row_kind.push(lev.coef.len() as u32);
+            lev.coef.push(std::array::from_fn(|f| rw.entries[f].1));
+        } else {
+            lev.row_kind.push(SPARSE + (lev.irr_off.len() - 1) as u32);
+            for &(k, w) in &rw.entries {
+                lev.irr_col.push(loc(k));
+                lev.irr_coef.push(w);
+            }
+            lev.irr_off.push(lev.irr_col.len() as u32);
+        }
+        if li == 0 {
+            for &(x, c) in &rw.dirichlet {
+                lev.dirichlet.push((m as u32, x, c));
             }
         }
-        if li > 0 {
-            let (clo, chi) = (lo, hi);
-            lev.restrict_off.push(0);
-            for &(s, n) in &maps[li - 1][clo..chi] {
-                lev.restrict_src.extend((s..s + n).map(|_| 0u32)); // filled below with fine locals
-                lev.restrict_off.push(lev.restrict_src.len() as u32);
-            }
+        let me = colours[g];
+        let same = rw
+            .entries
+            .iter()
+            .any(|&(k, w)| k != g && w != 0.0 && colours[k] == me);
+        if same {
+            lev.deferred[me as usize].push(m as u32);
+        } else {
+            lev.safe[me as usize].push(m as u32);
         }
-        lev.layout = layout;
-        lev.exchange = exchange;
-        levels.push(lev);
     }
-    // restriction sources and prolongation parents need both levels' layouts
+    if li > 0 {
+        lev.restrict_off.push(0);
+        for &(s, n) in &maps[li - 1][lo..hi] {
+            lev.restrict_src.extend((s..s + n).map(|_| 0u32)); // filled by `link_levels`
+            lev.restrict_off.push(lev.restrict_src.len() as u32);
+        }
+    }
+    lev.layout = layout;
+    lev.exchange = exchange;
+    lev
+}
+
+/// Restriction sources and prolongation parents: they need both levels' layouts.
+fn link_levels(levels: &mut [Level], trees: &[Tree], maps: &[Vec<(usize, usize)>]) {
+    let nl = levels.len();
     for li in 1..nl {
         let (lo_c, hi_c) = (
             levels[li].layout.lo,
@@ -302,5 +378,4 @@ pub(super) fn build(
         levels[li - 1].parent = parent;
         levels[li - 1].octant = octant;
     }
-    levels
 }

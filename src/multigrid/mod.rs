@@ -131,6 +131,37 @@ impl Multigrid {
             problem.lambda,
             &problem.sides,
         );
+        Multigrid::from_levels(tree, levels, problem, params)
+    }
+
+    /// One solver per problem of `problems`, which differ only in their sides and
+    /// boundary values (β and λ are the first problem's), built together: the
+    /// neighbour searches of the hierarchy are done once for all
+    /// (`hierarchy::build_for_sides`). Each solver has the bits `new` gives it.
+    pub fn for_sides(
+        comm: &Comm,
+        tree: &Tree,
+        part: &Partition,
+        problems: &[Problem],
+        params: Params,
+    ) -> Vec<Multigrid> {
+        let Some(p0) = problems.first() else {
+            return Vec::new();
+        };
+        let sides: Vec<[Side; FACES]> = problems.iter().map(|p| p.sides).collect();
+        let all = hierarchy::build_for_sides(comm, tree, part, p0.beta, p0.lambda, &sides);
+        all.into_iter()
+            .zip(problems)
+            .map(|(levels, p)| Multigrid::from_levels(tree, levels, p, params.clone()))
+            .collect()
+    }
+
+    fn from_levels(
+        tree: &Tree,
+        levels: Vec<Level>,
+        problem: &Problem,
+        params: Params,
+    ) -> Multigrid {
         let periodic = tree.domain().periodic();
         let has_dirichlet =
             (0..FACES).any(|f| !periodic[f / 2] && problem.sides[f] == Side::Dirichlet);
