@@ -85,10 +85,7 @@ pub fn validate(
     if let Some(d) = out {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    if octograin::dlmfd::validate::CASES
-        .iter()
-        .any(|c| c.0 == name)
-    {
+    if octograin::dlmfd::validate::is_case(name) {
         let r = octograin::dlmfd::validate::run(comm, name, quick, out, ck)?;
         let pass = r.pass;
         return Ok((Report::of(&r)?, pass));

@@ -171,6 +171,22 @@ fn reported(
 }
 
 /// Whether validation `name` can write checkpoints (`--checkpoint DIR`).
+/// Whether `name` is a DLM/FD validation: one of `CASES`, or one resolution of a
+/// fixed-sphere study of `CASES` at any N, `sphere-reRE[-wide]-N[-wakeM]` (N and M
+/// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
+pub fn is_case(name: &str) -> bool {
+    let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
+    let base = match name.rsplit_once("-wake") {
+        Some((b, m)) if number(m) => b,
+        _ => name,
+    };
+    let study = base
+        .rsplit_once('-')
+        .and_then(|(s, n)| number(n).then(|| s.strip_suffix("-wide").unwrap_or(s)));
+    let is_study = |s: &str| s.starts_with("sphere-re") && CASES.iter().any(|c| c.0 == s);
+    CASES.iter().any(|c| c.0 == name) || study.is_some_and(is_study)
+}
+
 pub fn checkpoints(name: &str) -> bool {
     name.starts_with("sphere-re")
         || name.starts_with("ten-cate-")
@@ -658,6 +674,31 @@ fn drag_curve(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sphere_names_take_any_resolution_and_a_wake_cap() {
+        // reference: the name grammar of `is_case`
+        for ok in [
+            "sphere-re300-wide-64",
+            "sphere-re300-wide-64-wake16",
+            "sphere-re1000-wide-128-wake32",
+            "sphere-re100-16-wake8",
+            "sphere-re300",
+            "ten-cate-e1-24",
+        ] {
+            assert!(is_case(ok), "{ok}");
+        }
+        for bad in [
+            "sphere-re300-wake16",
+            "sphere-re300-wide-",
+            "sphere-re300-wide-64-wake",
+            "sphere-re400-wide-32",
+            "sphere-drag-curve-32",
+            "ten-cate-e1-48",
+        ] {
+            assert!(!is_case(bad), "{bad}");
+        }
+    }
 
     #[test]
     fn a_chained_run_starts_from_the_file_its_coarser_run_writes() {
