@@ -11,7 +11,7 @@
 
 use crate::math::{Real, Vec3, FACES};
 use crate::multigrid::stencil::{moved_value, wall_gradient};
-use crate::octree::{Domain, FaceList, Key, Tree, MAX_LEVEL};
+use crate::octree::{FaceList, Key, Tree, MAX_LEVEL};
 use crate::parallel::{ghost, Comm, Exchange, Layout, Partition};
 use rayon::prelude::*;
 
@@ -86,9 +86,11 @@ pub struct FlowMesh {
     /// BOUNDARY | boundary index)
     side_off: Vec<u32>,
     side_face: Vec<u32>,
-    /// the key of each local cell (its centre is `centre(l)`)
+    /// the key of each local cell
     pub keys: Vec<Key>,
-    domain: Domain,
+    /// the centre of each local cell (`Domain::cell_centre` of its key, kept:
+    /// the advection and forcing loops ask for it every step)
+    centres: Vec<Vec3>,
 }
 
 impl FlowMesh {
@@ -196,7 +198,10 @@ impl FlowMesh {
             revision: tree.revision(),
             level: (0..nloc).map(|l| tree.level(layout.global(l))).collect(),
             keys: (0..nloc).map(|l| tree.key(layout.global(l))).collect(),
-            domain: tree.domain().clone(),
+            centres: (0..nloc)
+                .into_par_iter()
+                .map(|l| tree.domain().cell_centre(tree.key(layout.global(l))))
+                .collect(),
             size_of_level: std::array::from_fn(|l| tree.domain().cell_size(l as u8)),
             layout,
             exchange,
@@ -232,7 +237,7 @@ impl FlowMesh {
     /// Centre of local cell `l`.
     #[inline]
     pub fn centre(&self, l: usize) -> Vec3 {
-        self.domain.cell_centre(self.keys[l])
+        self.centres[l]
     }
     /// Centre of side `s` (0..6) of local cell `l`.
     #[inline]
@@ -337,7 +342,7 @@ impl FlowMesh {
             + self.bfaces.len() * std::mem::size_of::<BoundaryFaceG>()
             + self.side_face.len() * 4
             + self.side_off.len() * 4
-            + self.level.len() * (1 + 8)
+            + self.level.len() * (1 + 8 + 24)
             + self.layout.ghosts.len() * 8
     }
 
