@@ -1,5 +1,7 @@
 //! `octograin validate sphere-reNN`: the fixed sphere of `sphere` at three surface
-//! resolutions (8, 16, 32 cells per diameter; `--quick`: 4 and 8 on a shorter run),
+//! resolutions (8, 16, 32 cells per diameter; the unsteady Re 300–1000 also 64, their
+//! wake followed at half the surface resolution from 32 on; `--quick`: 4 and 8 on
+//! a shorter run),
 //! one figure per run (C_D against Clift, VALIDATION.md §1) with its cells, steps
 //! and wall time, plus the Uzawa iterations per step, the DLM/FD share of the step
 //! time and µs per cell per step. The gate (2 % at Re 20 and 100, on the finest
@@ -38,9 +40,9 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re20", "DLM/FD fixed sphere, Re 20, 8/16/32 cells per D: C_D within 2 % of Clift (2.715) on the finest"),
     ("sphere-re100", "DLM/FD fixed sphere, Re 100, 8/16/32 cells per D: C_D within 2 % of Clift (1.087) on the finest"),
     ("sphere-re250", "DLM/FD fixed sphere, Re 250 (steady, oblique wake), 8/16/32 cells per D: C_D against Clift on the finest, the steady lift C_L reported"),
-    ("sphere-re300", "DLM/FD fixed sphere, Re 300 (unsteady), 8/16/32 cells per D: mean C_D within 2 % of 0.656 and St within 3 % of 0.137 (Johnson & Patel); mean C_L reported"),
-    ("sphere-re500", "DLM/FD fixed sphere, Re 500 (unsteady), 8/16/32 cells per D, wide box: mean C_D within 5 % of 0.55; cells against a uniform mesh of the surface resolution"),
-    ("sphere-re1000", "DLM/FD fixed sphere, Re 1000 (unsteady), 8/16/32 cells per D, wide box: mean C_D within 5 % of 0.47; cells against a uniform mesh of the surface resolution"),
+    ("sphere-re300", "DLM/FD fixed sphere, Re 300 (unsteady), 8/16/32/64 cells per D (the wake at half the surface's from 32): mean C_D within 2 % of 0.656 and St within 3 % of 0.137 (Johnson & Patel); mean C_L reported"),
+    ("sphere-re500", "DLM/FD fixed sphere, Re 500 (unsteady), 8/16/32/64 cells per D (the wake at half the surface's from 32), wide box: mean C_D within 5 % of 0.55; cells against a uniform mesh of the surface resolution"),
+    ("sphere-re1000", "DLM/FD fixed sphere, Re 1000 (unsteady), 8/16/32/64 cells per D (the wake at half the surface's from 32), wide box: mean C_D within 5 % of 0.47; cells against a uniform mesh of the surface resolution"),
     ("sphere-re20-8", "DLM/FD fixed sphere, Re 20, 8 cells per D only, Gerris box: C_D within 3 % of Clift (reported; the floor is for 16 cells/D)"),
     ("sphere-re20-16", "DLM/FD fixed sphere, Re 20, 16 cells per D only, Gerris box: C_D within 3 % of Clift"),
     ("sphere-re20-32", "DLM/FD fixed sphere, Re 20, 32 cells per D only, Gerris box: C_D within 2 % of Clift"),
@@ -265,6 +267,9 @@ pub fn run(
     let (resolutions, gate): (Vec<u32>, Real) = match (single, quick) {
         (Some(n), _) => (vec![n], if n >= 32 { 0.02 } else { 0.03 }),
         (None, true) => (vec![4, 8], 0.10),
+        // the unsteady studies' boundary layers (δ ≈ D/√Re, 0.03–0.06 D) need 64
+        // cells/D: Re 300 is +15.5 % at 16 and +4.5 % at 32
+        (None, false) if re >= 300.0 => (vec![8, 16, 32, 64], 0.02),
         (None, false) => (vec![8, 16, 32], 0.02),
     };
     // the high-Re gate: 5 % of the [~] values
@@ -298,6 +303,10 @@ pub fn run(
         let mut case = SphereRun::new(re, n, sphere_box)?;
         if wake > 0 {
             case.cap_wake(wake)?;
+        } else if single.is_none() && !quick && re >= 300.0 && n >= 32 {
+            // the unsteady studies follow the wake at half the surface resolution
+            // (Re 300, 32 cells/D: C_D +0.43 % against the full wake with 46 % of the cells)
+            case.cap_wake(n / 2)?;
         }
         if quick {
             case.t_end = 6.0;
