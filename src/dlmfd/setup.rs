@@ -264,18 +264,16 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
         let h = domain.cell_size(refine.max_level);
         flow.dt_max = flow.dt_max.min(f.cfl * h / d.velocity_scale);
     }
-    // the wake's cap: log2(surface / wake cells per D) levels below the surface
-    let wake = d.refine.wake_cells_per_diameter;
-    let below = match wake {
-        0 => 0,
-        w => (d.refine.cells_per_diameter / w).trailing_zeros() as u8,
-    };
-    let adapt = AdaptParams {
+    let mut adapt = AdaptParams {
         tolerance: f.adapt.tolerance,
         min_level,
         max_level: refine.max_level,
-        wavelet_max_level: refine.max_level.saturating_sub(below).max(min_level),
+        wavelet_max_level: refine.max_level,
     };
+    // the wake's cap: log2(surface / wake cells per D) levels below the surface
+    if let w @ 1.. = d.refine.wake_cells_per_diameter {
+        adapt.cap_wavelet(d.refine.cells_per_diameter / w);
+    }
     Ok(Setup {
         bc: flow_setup::boundaries(&domain, &f.sides),
         domain,

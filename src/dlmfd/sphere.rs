@@ -261,9 +261,7 @@ impl SphereRun {
                 allowed: "a power of two below the surface's cells per diameter",
             });
         }
-        let below = (self.cells_per_d / cells).trailing_zeros() as u8;
-        let a = &mut self.setup.adapt;
-        a.wavelet_max_level = a.max_level.saturating_sub(below).max(a.min_level);
+        self.setup.adapt.cap_wavelet(self.cells_per_d / cells);
         self.wake_cells_per_d = cells;
         Ok(())
     }

@@ -30,6 +30,15 @@ pub struct AdaptParams {
     pub wavelet_max_level: u8,
 }
 
+impl AdaptParams {
+    /// Cap the wavelet criterion `ratio` times coarser than `max_level` (a power
+    /// of two: log2(ratio) levels below), never below `min_level`.
+    pub fn cap_wavelet(&mut self, ratio: u32) {
+        let below = ratio.trailing_zeros() as u8;
+        self.wavelet_max_level = self.max_level.saturating_sub(below).max(self.min_level);
+    }
+}
+
 /// What an adapt did.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct AdaptStats {

@@ -180,19 +180,25 @@ pub(super) fn build_for_sides(
         for (si, sd) in sides.iter().enumerate() {
             // a row differs from the first side set's only through a domain side
             // (its face representative is the cell itself) whose condition differs
-            let rows: Vec<Row> = first
-                .par_iter()
-                .enumerate()
-                .map(|(m, r)| {
-                    let i = lo + m;
-                    let differs = (0..FACES).any(|f| r.reps[f] == i && sd[f] != sides[0][f]);
-                    if si > 0 && differs {
-                        row(t, i, beta, 0.0, sd)
-                    } else {
-                        r.clone()
-                    }
-                })
-                .collect();
+            let patched: Vec<Row>;
+            let rows: &[Row] = if si == 0 {
+                &first
+            } else {
+                patched = first
+                    .par_iter()
+                    .enumerate()
+                    .map(|(m, r)| {
+                        let i = lo + m;
+                        let differs = (0..FACES).any(|f| r.reps[f] == i && sd[f] != sides[0][f]);
+                        if differs {
+                            row(t, i, beta, 0.0, sd)
+                        } else {
+                            r.clone()
+                        }
+                    })
+                    .collect();
+                &patched
+            };
             let lev = level_from_rows(
                 comm,
                 part,
@@ -200,7 +206,7 @@ pub(super) fn build_for_sides(
                 &maps,
                 li,
                 (lo, hi),
-                &rows,
+                rows,
                 &colours,
                 lambda,
             );
