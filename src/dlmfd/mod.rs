@@ -65,9 +65,11 @@
 //! `settling` (the fixed-sphere and ten Cate validations), `spheroid` (Oberbeck's
 //! Stokes drag of a prolate spheroid), `settling_cube` (a cube in ten Cate's box),
 //! `oscillating` (a sphere oscillating in fluid at rest: the force on an imposed
-//! body, added inertia included, against the unsteady Stokes solution).
+//! body, added inertia included, against the unsteady Stokes solution),
+//! `convergence` (a study's observed order and Richardson limit).
 
 pub mod checkpoint;
+pub mod convergence;
 pub mod coupling;
 pub mod cubic;
 pub mod error;

@@ -399,9 +399,10 @@ pub fn run_checkpointed(
         if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 10 == 0
         {
             eprintln!(
-                "step {} t {:.3} dt {:.4} C_D {:.5} C_y {:.5} C_z {:.5} cells {} uzawa {} res {:.2e} pts {} int {} flow {:.3}s dlm {:.4}s",
+                "step {} t {:.3} dt {:.4} C_D {:.5} C_y {:.5} C_z {:.5} cells {} uzawa {} res {:.2e} pts {} int {} flow {:.3}s dlm {:.4}s mg {}/{}/{}",
                 dl.steps, flow.t, st.flow.dt, f[0] / norm, f[1] / norm, f[2] / norm, flow.tree.len(), st.uzawa.iterations,
-                st.uzawa.residual_final, st.boundary_points, st.interior_points, st.flow_s, st.dlmfd_s
+                st.uzawa.residual_final, st.boundary_points, st.interior_points, st.flow_s, st.dlmfd_s,
+                st.flow.mac_cycles, st.flow.viscous_cycles, st.flow.projection_cycles
             );
         }
         if flow.t >= t_end {

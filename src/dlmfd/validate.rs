@@ -172,6 +172,52 @@ fn reported(
     )
 }
 
+/// The study's figures of its three finest meshes (`convergence`): the
+/// convergence ratio (f₁ − f₂)/(f₂ − f₃) (above 1: monotone; negative:
+/// oscillating), and where it is above 1 the observed order and the extrapolated
+/// `metric` against `reference` (not gated: it says whether the series heads for
+/// the reference). `series` is (the run's figure, cells, steps, wall s) from
+/// coarse to fine; nothing below three runs or with a non-finite ratio.
+fn extrapolated(
+    name: &str,
+    metric: &str,
+    series: &[(Real, usize, u64, Real)],
+    reference: Real,
+    source: &str,
+) -> Vec<Figure> {
+    let Some(last3) = series.len().checked_sub(3).map(|k| &series[k..]) else {
+        return Vec::new();
+    };
+    let f = [last3[0].0, last3[1].0, last3[2].0];
+    let ratio = super::convergence::ratio(f);
+    if !ratio.is_finite() {
+        return Vec::new();
+    }
+    let (cells, steps, wall) = (
+        last3.iter().map(|r| r.1).sum(),
+        last3.iter().map(|r| r.2).sum(),
+        last3.iter().map(|r| r.3).sum(),
+    );
+    let tag = format!("{name} study, three finest meshes");
+    let info = |m: String, v: Real| reported(&tag, &m, v, cells, steps, wall);
+    let mut out = vec![info(format!("convergence ratio of {metric}"), ratio)];
+    if let Some(e) = super::convergence::richardson(f) {
+        out.push(info(format!("observed order of {metric}"), e.order));
+        out.push(figure(
+            tag.clone(),
+            &format!("{metric}, Richardson limit"),
+            e.limit,
+            reference,
+            Real::INFINITY,
+            source,
+            cells,
+            steps,
+            wall,
+        ));
+    }
+    out
+}
+
 /// Whether validation `name` can write checkpoints (`--checkpoint DIR`).
 /// Whether `name` is a DLM/FD validation: one of `CASES`, or one resolution of a
 /// fixed-sphere study of `CASES` at any N, `sphere-reRE[-wide]-N[-wakeM]` (N and M
@@ -293,6 +339,7 @@ pub fn run(
         )
     };
     let mut figures = Vec::new();
+    let (mut cds, mut sts) = (Vec::new(), Vec::new());
     let last = resolutions.len() - 1;
     for (i, &n) in resolutions.iter().enumerate() {
         let sphere_box = if wide {
@@ -339,6 +386,8 @@ pub fn run(
         let chained = chain(ck, coarser.as_deref());
         let r = run_sphere(comm, &case, chained.as_ref().or(ck), &file)?;
         let tag = format!("{name} {n} cells/D");
+        cds.push((r.cd, r.cells, r.steps, r.wall_s));
+        sts.push((r.st.unwrap_or(Real::NAN), r.cells, r.steps, r.wall_s));
         figures.push(figure(
             tag.clone(),
             "C_D",
@@ -391,6 +440,16 @@ pub fn run(
                 let _ = writeln!(f, "{t},{cd},{cy},{cz}");
             }
         }
+    }
+    figures.extend(extrapolated(name, "C_D", &cds, reference, source));
+    if re == 300.0 {
+        figures.extend(extrapolated(
+            name,
+            "St",
+            &sts,
+            0.137,
+            "VALIDATION.md §1: St at Re 300, Johnson & Patel 1999",
+        ));
     }
     Ok(Report::of(name, figures))
 }
@@ -451,6 +510,7 @@ fn ten_cate(
     let mut figures = Vec::new();
     let last = levels.len() - 1;
     let mut curves: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+    let mut u_maxes = Vec::new();
     for (i, &level) in levels.iter().enumerate() {
         let mut run = SettlingRun::new(case, level)?;
         if quick {
@@ -468,6 +528,7 @@ fn ten_cate(
         } else {
             Real::INFINITY
         };
+        u_maxes.push((r.u_max, r.cells, r.steps, r.wall_s));
         figures.push(figure(
             tag.clone(),
             "u_max",
@@ -500,6 +561,13 @@ fn ten_cate(
             r.history.iter().map(|h| (h.0, -h.2)).collect(),
         ));
     }
+    figures.extend(extrapolated(
+        name,
+        "u_max",
+        &u_maxes,
+        TEN_CATE[case].3,
+        source,
+    ));
     if let (Some(dir), true) = (out, comm.is_root()) {
         use crate::io::plot::{write_png, Curve, Plot};
         let t_max = curves
@@ -576,13 +644,15 @@ fn cubic_array(
         "VALIDATION.md §3: Zick & Homsy 1982, Table 2"
     };
     let mut figures = Vec::new();
+    let mut ks: Vec<Vec<(Real, usize, u64, Real)>> = vec![Vec::new(); fractions.len()];
     for (i, &level) in levels.iter().enumerate() {
-        for &(c, k_ref) in &fractions {
+        for (j, &(c, k_ref)) in fractions.iter().enumerate() {
             // one checkpoint per run, shared by the study and the one-level names
             let q = if quick { "-quick" } else { "" };
             let stem = format!("cubic-array-c{c}-level{level}{q}");
             let r = cubic(comm, &CubicRun::new(c, level)?, ck, &stem)?;
             let tag = format!("{name} c {c} {:.1} cells/D", r.cells_per_d);
+            ks[j].push((r.k, r.cells, r.steps, r.wall_s));
             let gate = if i == levels.len() - 1 && !quick && rest.is_empty() && !dense {
                 0.03
             } else {
@@ -608,6 +678,15 @@ fn cubic_array(
             figures.push(info("Reynolds number U 2a/nu", r.reynolds));
             figures.push(info("uzawa iterations per step", r.uzawa_per_step));
         }
+    }
+    for (k, &(c, k_ref)) in ks.iter().zip(&fractions) {
+        figures.extend(extrapolated(
+            &format!("{name} c {c}"),
+            "K",
+            k,
+            k_ref,
+            source,
+        ));
     }
     Ok(Report::of(name, figures))
 }
