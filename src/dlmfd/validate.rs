@@ -19,7 +19,8 @@
 //! size): `octograin run` on the file runs the same setup.
 //!
 //! `--checkpoint DIR` (the fixed-sphere, ten Cate and cubic-array runs): each run keeps its
-//! checkpoint in DIR (`session`: `DIR/sphere-re500-16.dlmfd.ckpt.h5`, ...), written
+//! checkpoint in DIR (`session`: `DIR/sphere-re500-wide-16.dlmfd.ckpt.h5`, ...; a
+//! study's run that of its one-resolution name), written
 //! every `--checkpoint-minutes` of wall time or `--checkpoint-steps` steps, and
 //! the same command resumes from it, with the same bits as an uninterrupted run.
 //! The studies from Re 250 up then chain their resolutions: the 16 cells/D run
@@ -338,6 +339,23 @@ pub fn run(
             "VALIDATION.md §1: Clift, Grace & Weber 1978",
         )
     };
+    // the wake cap of resolution n: the name's, or in the unsteady studies half the
+    // surface resolution from 32 on (Re 300, 32 cells/D: C_D +0.43 % against the
+    // full wake with 46 % of the cells)
+    let wake_of = |n: u32| match single {
+        Some(_) => wake,
+        None if !quick && re >= 300.0 && n >= 32 => n / 2,
+        None => 0,
+    };
+    // a study's run keeps the checkpoint of its one-resolution name
+    // (`sphere-re300-wide-32-wake16`), so the two share it and a study can be
+    // assembled from runs made one at a time
+    let file_of = |n: u32| {
+        stem(match single {
+            Some(_) => name.to_string(),
+            None => one_resolution_name(name, wide, n, wake_of(n)),
+        })
+    };
     let mut figures = Vec::new();
     let (mut cds, mut sts) = (Vec::new(), Vec::new());
     let last = resolutions.len() - 1;
@@ -348,12 +366,8 @@ pub fn run(
             SphereBox::Gerris
         };
         let mut case = SphereRun::new(re, n, sphere_box)?;
-        if wake > 0 {
-            case.cap_wake(wake)?;
-        } else if single.is_none() && !quick && re >= 300.0 && n >= 32 {
-            // the unsteady studies follow the wake at half the surface resolution
-            // (Re 300, 32 cells/D: C_D +0.43 % against the full wake with 46 % of the cells)
-            case.cap_wake(n / 2)?;
+        if wake_of(n) > 0 {
+            case.cap_wake(wake_of(n))?;
         }
         if quick {
             case.t_end = 6.0;
@@ -374,15 +388,12 @@ pub fn run(
             case.t_min = case.t_end;
             case.average = if quick { 2.0 } else { 40.0 };
         }
-        let file = stem(match single {
-            Some(_) => name.to_string(),
-            None => format!("{name}-{n}"),
-        });
+        let file = file_of(n);
         // the long studies (Re ≥ 250, 120–200 D/U from rest) chain their resolutions
         // when checkpointed: each finer run starts from the coarser one's final
         // checkpoint (`--from`), so only the first pays for the start-up
-        let coarser = (single.is_none() && re >= 250.0 && i > 0)
-            .then(|| stem(format!("{name}-{}", resolutions[i - 1])));
+        let coarser =
+            (single.is_none() && re >= 250.0 && i > 0).then(|| file_of(resolutions[i - 1]));
         let chained = chain(ck, coarser.as_deref());
         let r = run_sphere(comm, &case, chained.as_ref().or(ck), &file)?;
         let tag = format!("{name} {n} cells/D");
@@ -457,6 +468,17 @@ pub fn run(
 /// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
 /// per D); `--quick`: 6 cells per D for 0.25 s, the start of the fall only (the
 /// rank test), no gate.
+/// The one-resolution name of a fixed-sphere study's run at n cells/D with the wake
+/// at `wake` (0: not capped): `sphere-re300-wide-32-wake16`.
+fn one_resolution_name(study: &str, wide: bool, n: u32, wake: u32) -> String {
+    let cap = if wake > 0 {
+        format!("-wake{wake}")
+    } else {
+        String::new()
+    };
+    format!("{study}{}-{n}{cap}", if wide { "-wide" } else { "" })
+}
+
 /// The plan of a chained study's finer run: `ck` starting from the final
 /// checkpoint of the `coarser` run (its stem) in the same folder; None (no
 /// chain) without a plan, without a coarser run, or when `--from` already names
@@ -764,6 +786,28 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_study_run_is_named_as_its_one_resolution_run() {
+        // reference: the name grammar of `is_case` and the study plan (wake at n/2
+        // from 32 cells/D); the two names share one checkpoint file
+        assert_eq!(
+            one_resolution_name("sphere-re300", true, 32, 16),
+            "sphere-re300-wide-32-wake16"
+        );
+        assert_eq!(
+            one_resolution_name("sphere-re300", true, 16, 0),
+            "sphere-re300-wide-16"
+        );
+        assert_eq!(
+            one_resolution_name("sphere-re20", false, 4, 0),
+            "sphere-re20-4"
+        );
+        for n in [8, 16, 32, 64] {
+            let w = if n >= 32 { n / 2 } else { 0 };
+            assert!(is_case(&one_resolution_name("sphere-re1000", true, n, w)));
+        }
+    }
+
+    #[test]
     fn sphere_names_take_any_resolution_and_a_wake_cap() {
         // reference: the name grammar of `is_case`
         for ok in [
@@ -798,9 +842,9 @@ mod tests {
             stop_after: 0,
             from: None,
         };
-        let c = chain(Some(&ck), Some("sphere-re500-8")).unwrap();
+        let c = chain(Some(&ck), Some("sphere-re500-wide-8")).unwrap();
         let written =
-            super::super::session::Session::new(Some(&ck), "sphere-re500-8", String::new());
+            super::super::session::Session::new(Some(&ck), "sphere-re500-wide-8", String::new());
         assert_eq!(c.from.as_deref(), Some(written.path()));
         assert_eq!((c.dir.clone(), c.minutes), (ck.dir.clone(), ck.minutes));
         assert!(chain(Some(&ck), None).is_none() && chain(None, Some("x")).is_none());
@@ -808,6 +852,6 @@ mod tests {
             from: Some("other.h5".into()),
             ..ck
         };
-        assert!(chain(Some(&given), Some("sphere-re500-8")).is_none());
+        assert!(chain(Some(&given), Some("sphere-re500-wide-8")).is_none());
     }
 }
