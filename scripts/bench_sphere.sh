@@ -10,6 +10,14 @@
 #   LEVELS=7 scripts/bench_sphere.sh   # 16 cells/D only (LEVELS=8: 32 only)
 #   WORK=DIR scripts/bench_sphere.sh   # keep the runs in DIR and resume them: Gerris LEVEL 8
 #                                      # takes hours, longer than a session
+#   BOX=wide scripts/bench_sphere.sh   # both codes in our study's wide box (32 x 16 x 16 d,
+#                                      # sphere 8 d from the inlet and the sides; Gerris LEVEL
+#                                      # 8 and 9 for 16 and 32 cells/D): how much of each code's
+#                                      # distance from Clift's unbounded 1.087 is the deck's box
+#
+# The wide deck is the peer deck with two changes only, written into the work folder:
+# boxes of side 16 (PhysicalParams L = 16, Refine 4: the far field keeps h = 1 d) and
+# the sphere at the origin of the first box; cells per diameter = 2^LEVEL / 16.
 #
 # Resuming (WORK set): a Gerris run that has finished (DIR/gL/done) is not run again;
 # one that was stopped restarts from its latest snapshot (the deck writes one every
@@ -33,16 +41,33 @@ command -v gerris3D >/dev/null || {
 cargo build --release >/dev/null
 BIN="$root/target/release/octograin"
 gfs="$root/../shared/peers/gerris/sphere_re100.gfs"
+box=${BOX:-gerris}
+case "$box" in
+  gerris) side=8; default_levels="7 8"; quick_level=6 ;;
+  wide) side=16; default_levels="8 9"; quick_level=7 ;;
+  *) echo "BOX=$box: allowed gerris (the deck's box, the default) or wide" >&2; exit 2 ;;
+esac
 if [ "${1:-}" = "--quick" ]; then
-  levels=(6); tend=${TEND:-2}
+  levels=($quick_level); tend=${TEND:-2}
 else
-  read -r -a levels <<< "${LEVELS:-7 8}"; tend=${TEND:-15}
+  read -r -a levels <<< "${LEVELS:-$default_levels}"; tend=${TEND:-15}
 fi
 if [ -n "${WORK:-}" ]; then
   mkdir -p "$WORK"; tmp="$(cd "$WORK" && pwd)"
 else
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
+fi
+if [ "$box" = wide ]; then
+  wide_gfs="$tmp/sphere_re100_wide.gfs"
+  sed -e 's/PhysicalParams { L = 8 }/PhysicalParams { L = 16 }/' \
+      -e 's/^  Refine 3$/  Refine 4/' \
+      -e 's/double dx = x + 1\.;/double dx = x;/' "$gfs" > "$wide_gfs.part"
+  for want in 'L = 16' 'Refine 4' 'double dx = x;'; do
+    grep -q "$want" "$wide_gfs.part" || { echo "$gfs: the wide deck's edit '$want' did not apply" >&2; exit 1; }
+  done
+  mv "$wide_gfs.part" "$wide_gfs"
+  gfs="$wide_gfs"
 fi
 # Gerris in $1 at LEVEL $2 to TEND $3, resumed from its latest snapshot if stopped
 gerris_run() {
@@ -70,9 +95,10 @@ gerris_run() {
 }
 results=()
 for L in "${levels[@]}"; do
-  n=$(( (1 << L) / 8 ))
-  gerris_run "$tmp/g$L" "$L" "$tend"
-  g=$(python3 - "$tmp/g$L" <<'PY'
+  n=$(( (1 << L) / side ))
+  gdir="$tmp/g$L"; [ "$box" = wide ] && gdir="$tmp/gw$L"
+  gerris_run "$gdir" "$L" "$tend"
+  g=$(python3 - "$gdir" <<'PY'
 import sys, re, math, json, glob
 d = sys.argv[1]
 rows = [l.split() for l in open(d + "/force.dat") if l.strip() and not l.startswith("#")]
@@ -91,7 +117,11 @@ print(json.dumps({"cd": cd, "t": float(last[0]), "steps": steps,
 PY
 )
   name="sphere-re100-$n"
-  if [ "$n" -ne 16 ] && [ "$n" -ne 32 ]; then name="sphere-re100"; fi
+  if [ "$box" = wide ]; then
+    name="sphere-re100-wide-$n"
+  elif [ "$n" -ne 16 ] && [ "$n" -ne 32 ]; then
+    name="sphere-re100"
+  fi
   if [ "$name" = "sphere-re100" ]; then
     o=$(RAYON_NUM_THREADS=1 taskset -c 0 "$BIN" validate sphere-re100 --quick --json || true)
   else
@@ -116,4 +146,4 @@ print("             octograin C_D %.4f (%+.1f %%), cells %d (max %d), %.2f us/ce
       % (o["cd"], 100 * (o["cd"] - ref) / ref, o["cells"], o["max_cells"], o["us_per_cell_step"], o["uzawa_per_step"], 100 * o["dlmfd_share"]))
 PY
 done
-( IFS=,; echo "{\"bench\": \"sphere-re100\", \"reference_cd\": 1.087, \"runs\": [${results[*]}]}" )
+( IFS=,; echo "{\"bench\": \"sphere-re100\", \"box\": \"$box\", \"reference_cd\": 1.087, \"runs\": [${results[*]}]}" )
