@@ -219,7 +219,6 @@ fn extrapolated(
     out
 }
 
-/// Whether validation `name` can write checkpoints (`--checkpoint DIR`).
 /// Whether `name` is a DLM/FD validation: one of `CASES`, or one resolution of a
 /// fixed-sphere study of `CASES` at any N, `sphere-reRE[-wide]-N[-wakeM]` (N and M
 /// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
@@ -465,9 +464,6 @@ pub fn run(
     Ok(Report::of(name, figures))
 }
 
-/// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
-/// per D); `--quick`: 6 cells per D for 0.25 s, the start of the fall only (the
-/// rank test), no gate.
 /// The one-resolution name of a fixed-sphere study's run at n cells/D with the wake
 /// at `wake` (0: not capped): `sphere-re300-wide-32-wake16`.
 fn one_resolution_name(study: &str, wide: bool, n: u32, wake: u32) -> String {
@@ -492,6 +488,9 @@ fn chain(ck: Option<&Checkpointing>, coarser: Option<&str>) -> Option<Checkpoint
     })
 }
 
+/// `ten-cate-eN` (levels 3, 4, 5: 6, 12, 24 cells per D) or `ten-cate-eN-C` (C cells
+/// per D); `--quick`: 6 cells per D for 0.25 s, the start of the fall only (the
+/// rank test), no gate.
 fn ten_cate(
     comm: &Comm,
     name: &str,
