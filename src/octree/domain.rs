@@ -7,7 +7,6 @@
 
 use super::key::{Key, MAX_LEVEL, MAX_ROOTS, ROOT_UNITS};
 use crate::math::{Real, Vec3};
-use morton_encoding::morton_encode;
 
 /// Why a domain cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -58,7 +57,7 @@ impl Domain {
                 }
             }
         }
-        coords.sort_by_key(|c| morton_encode([c[0] as u16, c[1] as u16, c[2] as u16]));
+        coords.sort_by_key(|c| super::key::encode(*c));
         let mut index = vec![0u32; n];
         for (r, c) in coords.iter().enumerate() {
             index[Self::lex(roots, *c)] = r as u32;

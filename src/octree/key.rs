@@ -2,12 +2,32 @@
 //!
 //! A key packs, most significant first, the root index (11 bits, up to 2048 roots),
 //! the Morton code of the cell's lower corner at the finest level (3 × 16 bits,
-//! interleaved by the `morton-encoding` crate) and the cell level (5 bits). Sorting
+//! x the most significant of each triple, z the least: the layout of
+//! `morton-encoding`'s `morton_encode([x, y, z])`, which the keys of every checkpoint
+//! use) and the cell level (5 bits). Sorting
 //! keys therefore sorts cells along the Z curve, root after root, with a parent
 //! ordered just before its first child (pre-order). Positions are in *finest units*:
 //! a root is `ROOT_UNITS` = 2¹⁶ units wide and a cell of level l is 2^(16-l) wide.
+//!
+//! The bits are interleaved by the `zorder` crate (O(log n) mask-and-shift, 9 ns per
+//! encode and decode against 163 ns for `morton-encoding`'s generic loops, whose
+//! decode and encode were 14 % of a 32 cells/D sphere run), called with the axes
+//! reversed (`zorder` puts its first coordinate in the least significant bit); a test
+//! checks the layout against `morton-encoding`. Parent, child and ancestor work on the
+//! code's bits directly, without decoding.
 
-use morton_encoding::{morton_decode, morton_encode};
+/// The interleaved code of a lower corner (finest units, each below 2¹⁶).
+#[inline]
+pub(crate) fn encode(a: [u32; 3]) -> u64 {
+    zorder::index_of([a[2] as u16, a[1] as u16, a[0] as u16])
+}
+
+/// Inverse of `encode`.
+#[inline]
+fn decode(m: u64) -> [u32; 3] {
+    let [z, y, x]: [u16; 3] = zorder::coord_of(m);
+    [x as u32, y as u32, z as u32]
+}
 
 /// Deepest level below a root.
 pub const MAX_LEVEL: u8 = 16;
@@ -32,8 +52,12 @@ impl Key {
     pub fn new(root: u32, anchor: [u32; 3], level: u8) -> Key {
         debug_assert!(level <= MAX_LEVEL);
         debug_assert!((root as usize) < MAX_ROOTS);
-        let m = morton_encode([anchor[0] as u16, anchor[1] as u16, anchor[2] as u16]);
-        Key(((root as u64) << (MORTON_BITS + LEVEL_BITS)) | (m << LEVEL_BITS) | level as u64)
+        Key::from_parts(root, encode(anchor), level)
+    }
+
+    #[inline]
+    fn from_parts(root: u32, morton: u64, level: u8) -> Key {
+        Key(((root as u64) << (MORTON_BITS + LEVEL_BITS)) | (morton << LEVEL_BITS) | level as u64)
     }
 
     /// The root cube itself.
@@ -59,8 +83,7 @@ impl Key {
     /// Lower corner within the root, finest units.
     #[inline]
     pub fn anchor(self) -> [u32; 3] {
-        let [x, y, z]: [u16; 3] = morton_decode(self.morton());
-        [x as u32, y as u32, z as u32]
+        decode(self.morton())
     }
 
     /// Edge length in finest units.
@@ -78,27 +101,17 @@ impl Key {
 
     pub fn parent(self) -> Key {
         debug_assert!(self.level() > 0);
-        let l = self.level() - 1;
-        let w = 1u32 << (MAX_LEVEL - l);
-        let a = self.anchor();
-        Key::new(
-            self.root(),
-            [a[0] & !(w - 1), a[1] & !(w - 1), a[2] & !(w - 1)],
-            l,
-        )
+        self.ancestor(self.level() - 1)
     }
 
     /// Child `c`, with bit 0 of `c` the x half, bit 1 the y half, bit 2 the z half.
     pub fn child(self, c: usize) -> Key {
         debug_assert!(self.level() < MAX_LEVEL);
-        let h = self.width() / 2;
-        let a = self.anchor();
-        let off = [(c & 1) as u32, ((c >> 1) & 1) as u32, ((c >> 2) & 1) as u32];
-        Key::new(
-            self.root(),
-            [a[0] + off[0] * h, a[1] + off[1] * h, a[2] + off[2] * h],
-            self.level() + 1,
-        )
+        let l = self.level() + 1;
+        // the child's triple: x (bit 0 of c) is its most significant bit, z the least
+        let triple = (((c & 1) << 2) | (c & 2) | ((c >> 2) & 1)) as u64;
+        let m = self.morton() | (triple << (3 * (MAX_LEVEL - l) as u32));
+        Key::from_parts(self.root(), m, l)
     }
 
     /// The eight children in key (Morton) order.
@@ -130,13 +143,9 @@ impl Key {
     /// The ancestor (or self) at `level`.
     pub fn ancestor(self, level: u8) -> Key {
         debug_assert!(level <= self.level());
-        let w = 1u32 << (MAX_LEVEL - level);
-        let a = self.anchor();
-        Key::new(
-            self.root(),
-            [a[0] & !(w - 1), a[1] & !(w - 1), a[2] & !(w - 1)],
-            level,
-        )
+        let below = 3 * (MAX_LEVEL - level) as u32;
+        let m = (self.morton() >> below) << below;
+        Key::from_parts(self.root(), m, level)
     }
 }
 
@@ -156,6 +165,55 @@ mod tests {
         // the next cell after p at p's level sorts after all of p's descendants
         let q = Key::new(3, [1 << 15, 1 << 15, 0], 1);
         assert!(ch.iter().all(|&c| c < q) || ch.iter().all(|&c| c > q));
+    }
+
+    /// The layout every checkpoint's keys use: `morton-encoding`'s
+    /// `morton_encode([x, y, z])` (the octree's encoder up to session 9).
+    #[test]
+    fn the_code_is_morton_encodings_layout() {
+        let mut s = 0x2545_F491_4F6C_DD1Du64;
+        for _ in 0..20_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let a = [(s & 0xffff) as u16, (s >> 16) as u16, (s >> 32) as u16];
+            let want: u64 = morton_encoding::morton_encode(a);
+            let a32 = [a[0] as u32, a[1] as u32, a[2] as u32];
+            assert_eq!(encode(a32), want, "{a:?}");
+            assert_eq!(decode(want), a32);
+        }
+    }
+
+    /// Parent, child and ancestor on the bits agree with the geometry: the child's
+    /// corner is the parent's plus half its width along the axes of c's bits, and
+    /// the ancestor's corner is the cell's rounded down to the ancestor's width.
+    #[test]
+    fn bit_operations_agree_with_the_corners() {
+        let k = Key::new(5, [3 << 12, 5 << 12, 1 << 12], 4);
+        for c in 0..8 {
+            let ch = k.child(c);
+            let h = k.width() / 2;
+            let a = k.anchor();
+            let want = [
+                a[0] + (c & 1) as u32 * h,
+                a[1] + ((c >> 1) & 1) as u32 * h,
+                a[2] + ((c >> 2) & 1) as u32 * h,
+            ];
+            assert_eq!(ch.anchor(), want, "child {c}");
+            assert_eq!((ch.root(), ch.level()), (5, 5));
+            assert_eq!(ch.parent(), k);
+        }
+        let deep = Key::new(2, [40_961, 12_345, 65_535], 16);
+        for l in 0..=16u8 {
+            let w = 1u32 << (MAX_LEVEL - l);
+            let a = deep.anchor();
+            let up = deep.ancestor(l);
+            assert_eq!(
+                up.anchor(),
+                [a[0] & !(w - 1), a[1] & !(w - 1), a[2] & !(w - 1)]
+            );
+            assert_eq!((up.root(), up.level()), (2, l));
+        }
     }
 
     #[test]
