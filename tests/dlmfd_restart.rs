@@ -227,7 +227,9 @@ fn unusable_checkpoints_are_refused_naming_the_file() {
 /// cells/D, Gerris box, to t = 1.5 D/U, within the start-up spin) and ten Cate's
 /// E4 sphere (6 cells/D, the first 0.1 s), each run straight and again stopped
 /// after a few steps and resumed from its folder: the same bits of everything
-/// reported (C_D, C_L, St and their histories; u_max and the trajectory).
+/// reported (C_D, C_L, St and their histories; u_max and the trajectory); the
+/// sphere reports the same bits again from its finished checkpoint and, with that
+/// removed, from its record.
 #[test]
 fn validation_runs_resume_bit_for_bit() {
     use octograin::dlmfd::session::Checkpointing;
@@ -280,6 +282,11 @@ fn validation_runs_resume_bit_for_bit() {
     // a finished run reports again from its checkpoint
     let again = sphere::run_checkpointed(&c, &sp, Some(&plan(&dir, 0)), "s").unwrap();
     assert_eq!(bits(&straight), bits(&again));
+    // without its checkpoint, a finished run reports from its record (`record.rs`)
+    assert!(dir.join("s.dlmfd.result.json").is_file());
+    std::fs::remove_file(dir.join("s.dlmfd.ckpt.h5")).unwrap();
+    let recorded = sphere::run_checkpointed(&c, &sp, Some(&plan(&dir, 0)), "s").unwrap();
+    assert_eq!(bits(&straight), bits(&recorded));
     // another run's checkpoint (another t_end) is refused, naming the file
     let mut other = sp.clone();
     other.t_end = 2.0;
@@ -287,7 +294,7 @@ fn validation_runs_resume_bit_for_bit() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("s.dlmfd.ckpt.h5") && err.contains("another run"),
+        err.contains("s.dlmfd.result.json") && err.contains("another run"),
         "{err}"
     );
 

@@ -77,6 +77,7 @@ pub mod motion;
 pub mod oscillating;
 pub mod particle;
 pub mod points;
+pub mod record;
 pub mod refine;
 pub mod session;
 pub mod settling;

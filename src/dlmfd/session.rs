@@ -78,6 +78,11 @@ impl Session {
         }
     }
 
+    /// The run's parameters, which its checkpoint and record must match.
+    pub fn describe(&self) -> &str {
+        &self.describe
+    }
+
     /// The checkpoint file (empty without a plan).
     pub fn path(&self) -> &std::path::Path {
         &self.path

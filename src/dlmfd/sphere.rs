@@ -298,6 +298,16 @@ pub fn run_checkpointed(
         None => case.describe(),
     };
     let mut session = Session::new(plan, stem, describe);
+    // a finished run whose checkpoint is gone: its record (`record.rs`)
+    let record = super::record::path_of(session.path());
+    if plan.is_some() && !session.path().is_file() {
+        if let Some(r) = super::record::load(&record, session.describe())? {
+            if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() {
+                eprintln!("reported from the record {}", record.display());
+            }
+            return Ok(r);
+        }
+    }
     // the start time and step (not 0 when started from another resolution)
     let (mut t_start, mut step0) = (0.0, 0u64);
     let norm = 0.5 * u0 * u0 * PI * d * d / 4.0 * s.params.rho_f;
@@ -465,7 +475,7 @@ pub fn run_checkpointed(
     let st = (case.average > 0.0)
         .then(|| strouhal(&lift, t_from, flow.t).map(|f| f * d / u0))
         .flatten();
-    Ok(SphereResult {
+    let result = SphereResult {
         cd,
         reference: clift(case.re),
         cells: flow.tree.len(),
@@ -482,7 +492,12 @@ pub fn run_checkpointed(
         lift,
         cl,
         st,
-    })
+    };
+    // written when the run finishes, or when a finished checkpoint has none yet
+    if plan.is_some() && (!finished || !record.is_file()) {
+        super::record::save(comm, &record, session.describe(), &result)?;
+    }
+    Ok(result)
 }
 
 /// The time mean of the samples (t, C_D) over (t0, t1], each weighted by its step

@@ -4,7 +4,7 @@
 //! Every function that touches a file is collective: all ranks call it, rank 0 does the file work
 //! (HDF5 on our machines is serial), and all ranks return the same `Result`.
 
-mod atomic;
+pub(crate) mod atomic;
 mod checkpoint;
 mod checkpoint_file;
 mod codec;
