@@ -149,3 +149,55 @@ fn non_convergence_is_an_error_with_numbers() {
         "{err}"
     );
 }
+
+/// A Helmholtz problem whose shift dominates (λ = −6/(0.3 h²) on the finest cells,
+/// as in the viscous Crank–Nicolson solve of a flow at Re ≳ 100) on the adapted
+/// shell band with its level jumps: the smoothing-only solve (`Params::smooth_only`)
+/// and the V-cycles solve the same discrete system, so they must agree to the
+/// tolerance; the sweeps get there in a few passes.
+#[test]
+fn a_dominant_shift_is_solved_by_sweeps_to_the_v_cycles_answer() {
+    use std::f64::consts::PI;
+    let c = Comm::Serial;
+    let tree = shell_mesh(2);
+    let part = Partition::uniform(&tree, 1);
+    let finest = tree.cells_per_level().iter().rposition(|&n| n > 0).unwrap();
+    let h = 1.0 / (1u64 << finest) as f64;
+    let lambda = -6.0 / (0.3 * h * h);
+    let beta = |_x: [f64; 3]| 1.0;
+    let problem = Problem {
+        beta: &beta,
+        lambda,
+        sides: [Side::Neumann; 6],
+        boundary_value: None,
+    };
+    let ex =
+        |x: [f64; 3]| (2.0 * PI * x[0]).cos() * (2.0 * PI * x[1]).cos() * (2.0 * PI * x[2]).cos();
+    let f: Vec<f64> = (0..tree.len())
+        .map(|i| (lambda - 12.0 * PI * PI) * ex(tree.centre(i)))
+        .collect();
+    let solve = |smooth_only: f64| {
+        let p = Params {
+            tolerance: 1e-10,
+            smooth_only,
+            ..Params::default()
+        };
+        let mut mg = Multigrid::new(&c, &tree, &part, &problem, p);
+        let mut x = vec![0.0; tree.len()];
+        let st = mg.solve(&c, &f, &mut x).unwrap();
+        (x, st)
+    };
+    let (sweeps, st_s) = solve(1.0);
+    let (vcycles, st_v) = solve(0.0);
+    let scale = vcycles.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let diff = sweeps
+        .iter()
+        .zip(&vcycles)
+        .fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
+    assert!(
+        diff <= 1e-8 * scale,
+        "sweeps against V-cycles: {diff} of {scale}"
+    );
+    assert!(st_s.cycles <= 10, "{} passes of sweeps", st_s.cycles);
+    assert!(st_v.cycles >= 1);
+}

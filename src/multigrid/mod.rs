@@ -31,7 +31,21 @@ pub struct Params {
     /// over-relaxation of the red–black sweeps (1 = Gauss–Seidel; ≈1.15 is best for
     /// the 3-D seven-point Laplacian, Yavneh 1996)
     pub omega: Real,
+    /// Gauss–Seidel sweeps on the finest level alone, no V-cycle, when the shift
+    /// dominates the operator: max |A_ii − λ| ≤ `smooth_only` · |λ| (0: V-cycles
+    /// always). Then a Jacobi sweep contracts the error by at least
+    /// max|A_ii − λ| / (max|A_ii − λ| + |λ|) ≤ ½ on the Laplacian's rows (their
+    /// off-diagonals sum to the diagonal), a red–black sweep by about its square, and
+    /// the coarse levels, which cannot help an operator so close to λ·I, cost more
+    /// than they give: the viscous Crank–Nicolson solve of a flow at Re ≳ 100
+    /// (λ = −2/(ν dt)). A pass of sweeps that contracts the residual by less than 2
+    /// hands the solve back to V-cycles.
+    pub smooth_only: Real,
 }
+
+/// Red–black sweeps per pass of a smoothing-only solve (`Params::smooth_only`),
+/// between residual checks.
+const SWEEPS_PER_PASS: usize = 2;
 
 impl Default for Params {
     fn default() -> Self {
@@ -42,6 +56,7 @@ impl Default for Params {
             post_smooth: 3,
             coarse_sweeps: 0,
             omega: 1.15,
+            smooth_only: 1.0,
         }
     }
 }
@@ -49,6 +64,7 @@ impl Default for Params {
 /// What a solve did.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Stats {
+    /// V-cycles, or passes of sweeps in a smoothing-only solve (`Params::smooth_only`)
     pub cycles: usize,
     pub initial_residual: Real,
     pub final_residual: Real,
@@ -110,6 +126,8 @@ pub struct Multigrid {
     params: Params,
     revision: u64,
     lambda: Real,
+    /// max |A_ii − λ| over the finest level's cells, all ranks
+    diag_max: Real,
     has_dirichlet: bool,
     /// the Dirichlet lifting (owned cell, coefficient × boundary value)
     lift: Vec<(u32, Real)>,
@@ -131,7 +149,7 @@ impl Multigrid {
             problem.lambda,
             &problem.sides,
         );
-        Multigrid::from_levels(tree, levels, problem, params)
+        Multigrid::from_levels(comm, tree, levels, problem, params)
     }
 
     /// One solver per problem of `problems`, which differ only in their sides and
@@ -152,11 +170,12 @@ impl Multigrid {
         let all = hierarchy::build_for_sides(comm, tree, part, p0.beta, p0.lambda, &sides);
         all.into_iter()
             .zip(problems)
-            .map(|(levels, p)| Multigrid::from_levels(tree, levels, p, params.clone()))
+            .map(|(levels, p)| Multigrid::from_levels(comm, tree, levels, p, params.clone()))
             .collect()
     }
 
     fn from_levels(
+        comm: &Comm,
         tree: &Tree,
         levels: Vec<Level>,
         problem: &Problem,
@@ -165,7 +184,14 @@ impl Multigrid {
         let periodic = tree.domain().periodic();
         let has_dirichlet =
             (0..FACES).any(|f| !periodic[f / 2] && problem.sides[f] == Side::Dirichlet);
+        let n = levels[0].n_own();
+        let diag_max = comm.max_f64(
+            levels[0].diag[..n]
+                .iter()
+                .fold(0.0, |m: Real, d| m.max(d.abs())),
+        );
         let mut mg = Multigrid {
+            diag_max,
             levels,
             singular: !has_dirichlet && problem.lambda == 0.0,
             params,
@@ -306,8 +332,28 @@ impl Multigrid {
         };
         let target = self.params.tolerance * if bnorm > 0.0 { bnorm } else { 1.0 };
         let mut r = r0;
-        while r > target && stats.cycles < self.params.max_cycles {
-            self.vcycle(comm, 0);
+        let mut smoothing = self.params.smooth_only > 0.0
+            && self.lambda != 0.0
+            && self.diag_max <= self.params.smooth_only * self.lambda.abs();
+        // sweeps leave most error where the shift dominates least, on the smallest
+        // cells, which the volume-weighted norm hardly sees: a smoothing-only solve
+        // also holds the largest cell residual to the tolerance of the largest |f|
+        let max_abs =
+            |v: &[Real]| comm.max_f64(v[..n].iter().fold(0.0, |m: Real, x| m.max(x.abs())));
+        let target_max = self.params.tolerance * max_abs(&self.levels[0].b);
+        let mut r_max = if smoothing {
+            max_abs(&self.levels[0].r)
+        } else {
+            0.0
+        };
+        while (r > target || r_max > target_max) && stats.cycles < self.params.max_cycles {
+            if smoothing {
+                for _ in 0..SWEEPS_PER_PASS {
+                    self.levels[0].smooth(comm, 1.0);
+                }
+            } else {
+                self.vcycle(comm, 0);
+            }
             self.levels[0].residual(comm);
             let rn = self.norm(comm, 0, &self.levels[0].r.clone());
             stats.cycles += 1;
@@ -317,6 +363,12 @@ impl Multigrid {
                 });
             }
             stats.factors.push(if r > 0.0 { rn / r } else { 0.0 });
+            if smoothing {
+                // a pass that does not halve the largest residual: V-cycles from here
+                let m = max_abs(&self.levels[0].r);
+                smoothing = m <= 0.5 * r_max;
+                r_max = if smoothing { m } else { 0.0 };
+            }
             r = rn;
         }
         stats.final_residual = r;

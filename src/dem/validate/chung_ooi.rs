@@ -103,14 +103,14 @@ pub fn run(comm: &Comm, _quick: bool) -> Result<Report, DemError> {
             mu: 0.0,
             rolling: 0.0,
         };
-        let speed_of_body = if c.wall { v } else { v };
+        // the relative impact speed in both tests (`collide`: the two spheres at ±v/2)
         let r = collide(
             comm,
             law(1.0),
             c.wall,
             c.radius,
             c.rho,
-            speed_of_body,
+            v,
             tc / STEPS_PER_CONTACT,
         )?;
         checks.push(Check::new(
