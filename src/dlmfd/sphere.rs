@@ -231,6 +231,30 @@ pub fn run(comm: &Comm, case: &SphereRun) -> Result<SphereResult, DlmfdError> {
 }
 
 impl SphereRun {
+    /// C_D, C_L and St of the histories up to `t`: the means over the averaging
+    /// window (an unsteady run's) or the last D/U, St only in an unsteady run (a
+    /// steady one's adapt jumps are noise).
+    fn figures(
+        &self,
+        history: &[(Real, Real)],
+        lift: &[(Real, Real, Real)],
+        t: Real,
+    ) -> (Real, Real, Option<Real>) {
+        let window = if self.average > 0.0 {
+            self.average
+        } else {
+            1.0
+        };
+        let t_from = t - window;
+        let cd =
+            window_mean(history, t_from, t).unwrap_or(history.last().map_or(Real::NAN, |h| h.1));
+        let cl = mean_lift(lift, t_from, t).map_or(0.0, |m| m[0].hypot(m[1]));
+        let st = (self.average > 0.0)
+            .then(|| strouhal(lift, t_from, t).map(|f| f * self.d / self.u))
+            .flatten();
+        (cd, cl, st)
+    }
+
     /// What a checkpoint of this run must match (`session`).
     pub fn describe(&self) -> String {
         let d = format!(
@@ -301,10 +325,12 @@ pub fn run_checkpointed(
     // a finished run whose checkpoint is gone: its record (`record.rs`)
     let record = super::record::path_of(session.path());
     if plan.is_some() && !session.path().is_file() {
-        if let Some(r) = super::record::load(&record, session.describe())? {
+        if let Some(mut r) = super::record::load(&record, session.describe())? {
             if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() {
                 eprintln!("reported from the record {}", record.display());
             }
+            // the figures from the recorded histories, as from a finished checkpoint
+            (r.cd, r.cl, r.st) = case.figures(&r.history, &r.lift, r.t);
             return Ok(r);
         }
     }
@@ -463,18 +489,7 @@ pub fn run_checkpointed(
         );
         session.finish(comm, &flow, &dl, f)?;
     }
-    let window = if case.average > 0.0 {
-        case.average
-    } else {
-        1.0
-    };
-    let t_from = flow.t - window;
-    let cd = window_mean(&history, t_from, flow.t).unwrap_or(history.last().expect("nonempty").1);
-    let cl = mean_lift(&lift, t_from, flow.t).map_or(0.0, |m| m[0].hypot(m[1]));
-    // an oscillation only in an unsteady run (a steady one's adapt jumps are noise)
-    let st = (case.average > 0.0)
-        .then(|| strouhal(&lift, t_from, flow.t).map(|f| f * d / u0))
-        .flatten();
+    let (cd, cl, st) = case.figures(&history, &lift, flow.t);
     let result = SphereResult {
         cd,
         reference: clift(case.re),

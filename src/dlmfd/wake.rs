@@ -8,9 +8,13 @@
 //!
 //! Strouhal number: St = f d / U, f the frequency of the lift's oscillation. The
 //! signal is the lift projected on its direction of largest variance over the
-//! window (the symmetry plane of the shedding), its window mean taken out; f is
-//! (n − 1) over the time between the first and last of its n upward zero crossings,
-//! each found by linear interpolation between samples.
+//! window (the symmetry plane of the shedding), its window mean taken out; f is the
+//! peak of its Hann-windowed Fourier amplitude |Σ_k w_k h(t_k) s_k e^{−2πi f t_k}|
+//! (w_k the trapezoid weights of the uneven steps), scanned at 1/(8T) over a window
+//! of length T and refined by golden section. Counting zero crossings, as before,
+//! misses a cycle whenever the wake's slow drift lifts the signal off its window
+//! mean for a period (Re 300 at 16 cells/D: 4 upward crossings in 40 D/U, St
+//! 0.089, where the spectrum peaks at 0.125); the spectral peak does not.
 //!
 //! The symmetry break: on a mesh symmetric about the sphere only round-off seeds the
 //! non-axisymmetric mode, and from 1e-16 it takes hundreds of D/U to grow. The
@@ -48,7 +52,8 @@ pub fn mean_lift(samples: &[(Real, Real, Real)], t0: Real, t1: Real) -> Option<[
 }
 
 /// St = f d / U (d = U = 1 in the validation's units) of the lift over (t0, t1]; see
-/// the file header. None with fewer than three upward crossings (two periods).
+/// the file header. None when the lift does not vary, or when its peak frequency
+/// gives fewer than two periods in the window.
 pub fn strouhal(samples: &[(Real, Real, Real)], t0: Real, t1: Real) -> Option<Real> {
     let m = mean_lift(samples, t0, t1)?;
     let window: Vec<(Real, Real, Real)> = samples
@@ -69,19 +74,80 @@ pub fn strouhal(samples: &[(Real, Real, Real)], t0: Real, t1: Real) -> Option<Re
         .iter()
         .map(|&(t, y, z)| (t, y * ey + z * ez))
         .collect();
-    let crossings: Vec<Real> = signal
-        .windows(2)
-        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
-        .map(|w| {
-            let ((ta, a), (tb, b)) = (w[0], w[1]);
-            ta + (tb - ta) * (-a) / (b - a)
-        })
-        .collect();
-    if crossings.len() < 3 {
+    // a lift that does not vary beyond round-off has no frequency
+    let swing = signal.iter().fold(0.0, |a: Real, p| a.max(p.1.abs()));
+    if swing <= 1e-9 * (m[0].hypot(m[1]) + swing) {
         return None;
     }
-    let span = crossings[crossings.len() - 1] - crossings[0];
-    Some((crossings.len() - 1) as Real / span)
+    spectral_peak(&signal)
+}
+
+/// The frequency of the largest peak of the Hann-windowed Fourier amplitude of the
+/// unevenly sampled (t, s) with at least two periods in the samples' span; None for
+/// a signal that does not vary or has no such peak.
+fn spectral_peak(signal: &[(Real, Real)]) -> Option<Real> {
+    let n = signal.len();
+    if n < 8 || signal.iter().all(|p| p.1 == 0.0) {
+        return None;
+    }
+    let (ta, tb) = (signal[0].0, signal[n - 1].0);
+    let span = tb - ta;
+    if !(span > 0.0) {
+        return None;
+    }
+    // trapezoid weight × Hann window × value, per sample
+    let weighted: Vec<(Real, Real)> = (0..n)
+        .map(|k| {
+            let lo = signal[k.saturating_sub(1)].0;
+            let hi = signal[(k + 1).min(n - 1)].0;
+            let hann = (std::f64::consts::PI * (signal[k].0 - ta) / span)
+                .sin()
+                .powi(2);
+            (signal[k].0, 0.5 * (hi - lo) * hann * signal[k].1)
+        })
+        .collect();
+    let amplitude = |f: Real| {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let (mut re, mut im) = (0.0, 0.0);
+        for &(t, v) in &weighted {
+            let (s, c) = (w * (t - ta)).sin_cos();
+            re += v * c;
+            im -= v * s;
+        }
+        re.hypot(im)
+    };
+    // the scan, from two periods in the span up to the samples' Nyquist frequency:
+    // the largest local maximum inside it (a peak, not the falling spectrum of a
+    // slow drift, whose amplitude can be the larger at the scan's low end)
+    let df = 1.0 / (8.0 * span);
+    let f_max = 0.5 * (n - 1) as Real / span;
+    let scan: Vec<(Real, Real)> = (0..)
+        .map(|i| 2.0 / span + i as Real * df)
+        .take_while(|&f| f <= f_max)
+        .map(|f| (f, amplitude(f)))
+        .collect();
+    let best = scan
+        .windows(3)
+        .filter(|w| w[1].1 > w[0].1 && w[1].1 >= w[2].1)
+        .map(|w| w[1])
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    // golden section on the bracket around the scan's peak
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (best.0 - df, best.0 + df);
+    let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut a1, mut a2) = (amplitude(x1), amplitude(x2));
+    while hi - lo > 1e-9 * best.0.max(1e-300) {
+        if a1 > a2 {
+            (hi, x2, a2) = (x2, x1, a1);
+            x1 = hi - g * (hi - lo);
+            a1 = amplitude(x1);
+        } else {
+            (lo, x1, a1) = (x1, x2, a2);
+            x2 = lo + g * (hi - lo);
+            a2 = amplitude(x2);
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 #[cfg(test)]
@@ -111,6 +177,28 @@ mod tests {
         let h = signal(0.137, 100.0);
         let st = strouhal(&h, 40.0, 100.0).unwrap();
         assert!((st - 0.137).abs() < 1e-3 * 0.137, "St {st}");
+    }
+
+    /// A slow drift of the lift (a bump of 2.5 amplitudes over about two periods)
+    /// keeps the signal above its window mean for a cycle, so counting upward zero
+    /// crossings loses that cycle (4 crossings: St 0.096), and its own spectrum
+    /// outweighs the oscillation's at the scan's low end; the peak still finds the
+    /// frequency.
+    #[test]
+    fn strouhal_survives_a_drift_that_hides_a_crossing() {
+        // reference: exact, the frequency of the synthetic signal
+        let f = 0.128;
+        let (c, s) = ((PI / 6.0).cos(), (PI / 6.0).sin());
+        let mut h = Vec::new();
+        let mut t = 0.0;
+        while t < 170.0 {
+            let bump: Real = 0.05 * (-((t - 150.0) / 6.0_f64).powi(2)).exp();
+            let l = 0.07 + 0.02 * (2.0 * PI * f * t).sin() + bump;
+            h.push((t, l * c, l * s));
+            t += 0.045;
+        }
+        let st = strouhal(&h, 130.0, 170.0).unwrap();
+        assert!((st - f).abs() < 1e-2 * f, "St {st}");
     }
 
     #[test]
