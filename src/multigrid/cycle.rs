@@ -25,9 +25,13 @@ impl Level {
     /// Σ_{j≠i} a_ij x_j for owned cell i.
     #[inline]
     pub(super) fn off_diag(&self, i: usize, x: &[Real]) -> Real {
-        let k = self.row_kind[i];
+        self.off_diag_row(self.row_kind[i], &self.nbr[i], x)
+    }
+
+    /// Σ_{j≠i} a_ij x_j of the row of kind `k` and face neighbours `n`.
+    #[inline]
+    fn off_diag_row(&self, k: u32, n: &[u32; FACES], x: &[Real]) -> Real {
         if (ISOTROPIC..SPARSE).contains(&k) {
-            let n = &self.nbr[i];
             let s = x[n[0] as usize]
                 + x[n[1] as usize]
                 + x[n[2] as usize]
@@ -36,7 +40,6 @@ impl Level {
                 + x[n[5] as usize];
             self.coef1[(k - ISOTROPIC) as usize] * s
         } else if k < ISOTROPIC {
-            let n = &self.nbr[i];
             let c = &self.coef[k as usize];
             let mut s = 0.0;
             for f in 0..FACES {
@@ -56,11 +59,26 @@ impl Level {
 
     #[inline]
     fn relaxed(&self, i: usize, x: &[Real], omega: Real) -> Real {
-        let d = self.diag[i] + self.lambda;
-        if self.diag[i] == 0.0 && self.lambda == 0.0 {
+        self.relaxed_row(i, self.diag[i], self.row_kind[i], &self.nbr[i], x, omega)
+    }
+
+    /// The relaxed value of cell i, whose row has diagonal `diag` (without λ), kind
+    /// `k` and face neighbours `n`.
+    #[inline]
+    fn relaxed_row(
+        &self,
+        i: usize,
+        diag: Real,
+        k: u32,
+        n: &[u32; FACES],
+        x: &[Real],
+        omega: Real,
+    ) -> Real {
+        let d = diag + self.lambda;
+        if diag == 0.0 && self.lambda == 0.0 {
             x[i]
         } else {
-            x[i] + omega * ((self.b[i] - self.off_diag(i, x)) / d - x[i])
+            x[i] + omega * ((self.b[i] - self.off_diag_row(k, n, x)) / d - x[i])
         }
     }
 
@@ -74,18 +92,22 @@ impl Level {
                 .collect();
             let ptr = Shared(self.x.as_mut_ptr());
             let me = &*self;
-            me.safe[c].par_chunks(4096).for_each(|chunk| {
-                let p = ptr;
-                for &i in chunk {
-                    let i = i as usize;
-                    // SAFETY: each i appears once; reads touch only the other colour
-                    unsafe {
-                        let x = std::slice::from_raw_parts(p.0, me.level.len());
-                        let v = me.relaxed(i, x, omega);
-                        *p.0.add(i) = v;
+            let pk = &me.safe[c];
+            const CHUNK: usize = 4096;
+            (0..pk.len().div_ceil(CHUNK))
+                .into_par_iter()
+                .for_each(|ch| {
+                    let p = ptr;
+                    for j in ch * CHUNK..((ch + 1) * CHUNK).min(pk.len()) {
+                        let i = pk.cell[j] as usize;
+                        // SAFETY: each i appears once; reads touch only the other colour
+                        unsafe {
+                            let x = std::slice::from_raw_parts(p.0, me.level.len());
+                            let v = me.relaxed_row(i, pk.diag[j], pk.kind[j], &pk.nbr[j], x, omega);
+                            *p.0.add(i) = v;
+                        }
                     }
-                }
-            });
+                });
             for (&i, v) in self.deferred[c].iter().zip(late) {
                 self.x[i as usize] = v;
             }

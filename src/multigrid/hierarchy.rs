@@ -43,8 +43,9 @@ pub struct Level {
     pub(super) irr_off: Vec<u32>,
     pub(super) irr_col: Vec<u32>,
     pub(super) irr_coef: Vec<Real>,
-    /// per colour: cells updated in place, and cells that touch their own colour
-    pub(super) safe: [Vec<u32>; 2],
+    /// per colour: the cells updated in place, their rows packed in sweep order
+    pub(super) safe: [Packed; 2],
+    /// per colour: the cells that touch their own colour
     pub(super) deferred: [Vec<u32>; 2],
     /// restriction from the finer level: per owned cell, its sources there
     pub(super) restrict_off: Vec<u32>,
@@ -58,6 +59,26 @@ pub struct Level {
     pub(super) x: Vec<Real>,
     pub(super) b: Vec<Real>,
     pub(super) r: Vec<Real>,
+}
+
+/// One colour's in-place cells with copies of their rows (neighbours, row kind,
+/// diagonal) side by side in sweep order: a half-sweep streams them instead of
+/// reading every other row of the level's arrays, which brought each cache line in
+/// twice, once per colour (the smoother's gather was 40 % of a sphere run).
+#[derive(Clone, Debug, Default)]
+pub struct Packed {
+    pub(super) cell: Vec<u32>,
+    pub(super) nbr: Vec<[u32; FACES]>,
+    pub(super) kind: Vec<u32>,
+    pub(super) diag: Vec<Real>,
+}
+
+impl Packed {
+    const BYTES_PER_ROW: usize = 4 + 4 * FACES + 4 + 8;
+
+    pub(super) fn len(&self) -> usize {
+        self.cell.len()
+    }
 }
 
 impl Level {
@@ -76,11 +97,8 @@ impl Level {
             + self.irr_off.len() * 4
             + self.irr_col.len() * 4
             + self.irr_coef.len() * 8
-            + (self.safe[0].len()
-                + self.safe[1].len()
-                + self.deferred[0].len()
-                + self.deferred[1].len())
-                * 4
+            + (self.safe[0].len() + self.safe[1].len()) * Packed::BYTES_PER_ROW
+            + (self.deferred[0].len() + self.deferred[1].len()) * 4
             + self.restrict_off.len() * 4
             + self.restrict_src.len() * 4
             + self.parent.len() * 5
@@ -276,7 +294,7 @@ fn level_from_rows(
         irr_off: vec![0],
         irr_col: Vec::new(),
         irr_coef: Vec::new(),
-        safe: [Vec::new(), Vec::new()],
+        safe: [Packed::default(), Packed::default()],
         deferred: [Vec::new(), Vec::new()],
         restrict_off: Vec::new(),
         restrict_src: Vec::new(),
@@ -325,7 +343,11 @@ fn level_from_rows(
         if same {
             lev.deferred[me as usize].push(m as u32);
         } else {
-            lev.safe[me as usize].push(m as u32);
+            let pk = &mut lev.safe[me as usize];
+            pk.cell.push(m as u32);
+            pk.nbr.push(lev.nbr[m]);
+            pk.kind.push(lev.row_kind[m]);
+            pk.diag.push(lev.diag[m]);
         }
     }
     if li > 0 {
