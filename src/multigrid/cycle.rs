@@ -86,8 +86,11 @@ impl Level {
     pub(super) fn smooth(&mut self, comm: &Comm, omega: Real) {
         for c in 0..2 {
             self.exchange.run(comm, &mut self.x, 1);
+            // the rows that read their own colour, from the values at the start of
+            // the half-sweep (each a function of those alone: any split gives the bits)
             let late: Vec<Real> = self.deferred[c]
-                .iter()
+                .par_iter()
+                .with_min_len(1024)
                 .map(|&i| self.relaxed(i as usize, &self.x, omega))
                 .collect();
             let ptr = Shared(self.x.as_mut_ptr());
@@ -120,12 +123,14 @@ impl Level {
         let n = self.n_own();
         let (x, b) = (&self.x, &self.b);
         let (diag, lambda) = (&self.diag, self.lambda);
+        let mut r = std::mem::take(&mut self.r);
         let me = &*self;
-        let r: Vec<Real> = (0..n)
-            .into_par_iter()
-            .map(|i| b[i] - (diag[i] + lambda) * x[i] - me.off_diag(i, x))
-            .collect();
-        self.r[..n].copy_from_slice(&r);
+        r[..n]
+            .par_iter_mut()
+            .with_min_len(1024)
+            .enumerate()
+            .for_each(|(i, r)| *r = b[i] - (diag[i] + lambda) * x[i] - me.off_diag(i, x));
+        self.r = r;
     }
 
     /// Edge length of local cell `l`.

@@ -324,7 +324,7 @@ impl Multigrid {
             self.norm(comm, 0, b)
         };
         self.levels[0].residual(comm);
-        let r0 = self.norm(comm, 0, &self.levels[0].r.clone());
+        let r0 = self.norm(comm, 0, &self.levels[0].r);
         let mut stats = Stats {
             initial_residual: r0,
             final_residual: r0,
@@ -340,11 +340,13 @@ impl Multigrid {
         // also holds the largest cell residual to the tolerance of the largest |f|
         let max_abs =
             |v: &[Real]| comm.max_f64(v[..n].iter().fold(0.0, |m: Real, x| m.max(x.abs())));
-        let target_max = self.params.tolerance * max_abs(&self.levels[0].b);
-        let mut r_max = if smoothing {
-            max_abs(&self.levels[0].r)
+        let (target_max, mut r_max) = if smoothing {
+            (
+                self.params.tolerance * max_abs(&self.levels[0].b),
+                max_abs(&self.levels[0].r),
+            )
         } else {
-            0.0
+            (0.0, 0.0)
         };
         while (r > target || r_max > target_max) && stats.cycles < self.params.max_cycles {
             if smoothing {
@@ -355,7 +357,7 @@ impl Multigrid {
                 self.vcycle(comm, 0);
             }
             self.levels[0].residual(comm);
-            let rn = self.norm(comm, 0, &self.levels[0].r.clone());
+            let rn = self.norm(comm, 0, &self.levels[0].r);
             stats.cycles += 1;
             if !rn.is_finite() {
                 return Err(MgError::NonFinite {
