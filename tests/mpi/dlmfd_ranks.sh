@@ -4,7 +4,7 @@
 # fixed-sphere case (sphere-re20 --quick, adaptive, 4 and 8 cells/D; most leaves sit
 # in the refined shell of the first root, so the two ranks' Morton ranges split near
 # the sphere — not asserted here) prints the same C_D bits, cells and steps on 1 and
-# 2 ranks.
+# 2 ranks, and on 1 and 2 threads.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BIN=${OCTOGRAIN:-$PWD/target/release/octograin}
@@ -16,11 +16,17 @@ d = json.load(sys.stdin)
 for f in d["figures"]:
     if f["metric"] == "C_D":
         print(f["name"], repr(f["value"]), f["cells"], f["steps"])'; }
-"$BIN" validate sphere-re20 --quick --json | vals > "$tmp/one.txt"
-mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate sphere-re20 --quick --json | vals > "$tmp/two.txt"
+RAYON_NUM_THREADS=1 "$BIN" validate sphere-re20 --quick --json | vals > "$tmp/one.txt"
+mpirun --bind-to none --oversubscribe -n 2 -x RAYON_NUM_THREADS=1 "$BIN" validate sphere-re20 --quick --json | vals > "$tmp/two.txt"
 echo "validate sphere-re20 --quick, 1 rank vs 2 ranks:"; paste "$tmp/one.txt" "$tmp/two.txt"
 [ "$(wc -l < "$tmp/one.txt")" -ge 2 ] || { echo "FAIL: no C_D printed"; exit 1; }
 diff "$tmp/one.txt" "$tmp/two.txt" || { echo "FAIL: C_D differs between 1 and 2 ranks"; exit 1; }
+# The same on 1 rank of 2 threads (reference: exact — the red-black sweeps relax
+# their rows, the in-place and the deferred ones, in parallel chunks; each row is a
+# function of the values at the start of its half-sweep alone, `multigrid/cycle.rs`)
+RAYON_NUM_THREADS=2 "$BIN" validate sphere-re20 --quick --json | vals > "$tmp/threads.txt"
+echo "validate sphere-re20 --quick, 1 thread vs 2 threads:"; paste "$tmp/one.txt" "$tmp/threads.txt"
+diff "$tmp/one.txt" "$tmp/threads.txt" || { echo "FAIL: C_D differs between 1 and 2 threads"; exit 1; }
 # A free, settling sphere (ten Cate E4, --quick: 6 cells/D, the first 0.25 s of the
 # fall) whose refined shell holds most leaves, so that on 2 ranks both own cells of
 # its constraint (asserted: "ranks holding the sphere" = 2): the same u_max bits,
