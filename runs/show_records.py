@@ -4,7 +4,7 @@ recorded; `octograin validate` recomputes C_D, C_L and St from the histories.
 For an unsteady run (a 40 D/U averaging window) it also prints the sampling error of
 its mean C_D by batch means: the window cut into 4 batches of 10 D/U (longer than the
 shedding period, 5-8 D/U at Re 300-1000), SE = sd(batch means)/sqrt(4)."""
-import glob, json, statistics, struct, sys
+import glob, json, math, statistics, struct, sys
 
 
 def decode(h):
@@ -42,8 +42,9 @@ for p in sorted(glob.glob(sys.argv[1] if len(sys.argv) > 1 else "runs/ckpt/*.res
           f"uniform/max {d['uniform_cells'] / d['cells_max']:.0f} steps {d['steps']:.0f} "
           f"wall {d['wall_s']:.0f} s uzawa {d['uzawa_per_step']:.2f} dlmfd {100 * d['dlmfd_share']:.1f} % "
           f"{d['us_per_cell_step']:.1f} us")
-    b = batches(record) if d["st"] == d["st"] else None
-    if b and all(x == x for x in b):
+    # steady runs have no St (NaN) and no batch means
+    b = batches(record) if not math.isnan(d["st"]) else None
+    if b and not any(math.isnan(x) for x in b):
         se = statistics.stdev(b) / len(b) ** 0.5
         print(f"    C_D batch means (4 x 10 D/U) {' '.join(f'{x:.4f}' for x in b)}: "
               f"SE {se:.4f} ({100 * se / d['cd']:.2f} %)")
