@@ -454,7 +454,8 @@ impl Dlmfd {
             uzawa: uz,
             stencil_level_min: stencil_level,
             boundary_points: self.constraint.n_points(),
-            interior_points: self.constraint.interior.len(),
+            // the owned interior points of every rank (each rank holds its own)
+            interior_points: comm.sum_u64(self.constraint.interior.len() as u64) as usize,
             flow_s,
             dlmfd_s,
         })
