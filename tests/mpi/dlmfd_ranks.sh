@@ -52,13 +52,13 @@ echo "validate ten-cate-e4 --quick, 1 rank straight vs stopped at step 15 and re
 diff <(grep -v "^ranks" "$tmp/s1.txt") <(grep -v "^ranks" "$tmp/s3.txt") || { echo "FAIL: the resumed settling sphere differs"; exit 1; }
 # A DLM/FD case file through `octograin run` (an imposed cube and a free sphere,
 # tests/cases/good/dlmfd_cube_and_sphere.toml, 5 steps, here with a checkpoint
-# every 2 steps): the same velocity checksum and particle centres on 1 and 2
-# ranks, and again when resumed (reference: exact, a restart continues bit for
+# every 2 steps): the same velocity checksum, particle centres and multiplier
+# point counts (interior points summed over the ranks) on 1 and 2 ranks, and again when resumed (reference: exact, a restart continues bit for
 # bit) on 2 ranks from the 1-rank checkpoint of step 2 and on 1 rank from the
 # 2-rank checkpoint of step 4.
 runsum() { python3 -c 'import sys, json
 d = json.load(sys.stdin)
-print(d["checksum"], d["steps"], d["cells"])
+print(d["checksum"], d["steps"], d["cells"], d["boundary_points"], d["interior_points"])
 for p in d["particles"]:
     print(p["index"], repr(p["centre"]), repr(p["force"]))'; }
 CASE="$tmp/cs.toml"
