@@ -8,7 +8,7 @@ cell types) and with VTK's own vtkHDFReader (what ParaView uses). Checks that th
 are NCELLS hexahedra, that cell array FIELD equals EXPECTED exactly (values are given
 in Python's round-trip float syntax), and, with --volume, that the cells' volumes are
 positive and add up to V. Exits non-zero with a message on the first failure.
-Called from tests/io_vtkhdf.rs; needs numpy, h5py and vtk (scripts/setup.sh).
+Called from tests/suite/io_vtkhdf.rs; needs numpy, h5py and vtk (scripts/setup.sh).
 """
 import sys
 

@@ -148,7 +148,7 @@ fn two_ranks_write_what_one_rank_writes() {
         .arg(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "mpi_child",
+            "io_mpi::mpi_child",
             "--ignored",
             "--test-threads=1",
             "--nocapture",

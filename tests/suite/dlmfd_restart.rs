@@ -17,8 +17,8 @@ use octograin::run::dlmfd::{run_dlmfd, DlmfdSummary};
 use octograin::run::RunOptions;
 use std::path::{Path, PathBuf};
 
-const CUBE_AND_SPHERE: &str = include_str!("cases/good/dlmfd_cube_and_sphere.toml");
-const DEMO: &str = include_str!("../cases/dlmfd_demo.toml");
+const CUBE_AND_SPHERE: &str = include_str!("../cases/good/dlmfd_cube_and_sphere.toml");
+const DEMO: &str = include_str!("../../cases/dlmfd_demo.toml");
 
 fn scratch(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
