@@ -295,6 +295,7 @@ mod tests {
 
     /// VALIDATION.md §6 table: ζ and ω0 t_c for e = 0.9, 0.6, 0.2.
     #[test]
+    #[allow(clippy::approx_constant)] // 3.1416 is the table's ω0 t_c at e = 1, to its digits
     fn contact_time_matches_the_table() {
         for (e, z, w0tc) in [
             (1.0, 0.0, 3.1416),

@@ -190,26 +190,29 @@ pub fn run_checkpointed(
             "wall": hex(&[wall_before + t0.elapsed().as_secs_f64()]),
         })
     };
-    while !finished {
-        dl.step(comm, &mut flow)?;
-        let u = superficial(&flow);
-        history.push((flow.t, u));
-        session.after_step(comm, &flow, &dl, || driver(&history))?;
-        if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 10 == 0
-        {
-            let fx = dl.series.last().map_or(0.0, |r| r.force[0]);
-            eprintln!("step {} t {:.4} U {:.6e} F {:.6e}", dl.steps, flow.t, u, fx);
-        }
-        if flow.t >= case.t_end {
-            break;
-        }
-        if let Some(back) = history.iter().rev().find(|h| h.0 <= flow.t - 0.01) {
-            if ((u - back.1) / u).abs() < case.steady {
+    // a finished checkpoint reports at once
+    if !finished {
+        loop {
+            dl.step(comm, &mut flow)?;
+            let u = superficial(&flow);
+            history.push((flow.t, u));
+            session.after_step(comm, &flow, &dl, || driver(&history))?;
+            if std::env::var_os("OCTOGRAIN_PROGRESS").is_some()
+                && comm.is_root()
+                && dl.steps % 10 == 0
+            {
+                let fx = dl.series.last().map_or(0.0, |r| r.force[0]);
+                eprintln!("step {} t {:.4} U {:.6e} F {:.6e}", dl.steps, flow.t, u, fx);
+            }
+            if flow.t >= case.t_end {
                 break;
             }
+            if let Some(back) = history.iter().rev().find(|h| h.0 <= flow.t - 0.01) {
+                if ((u - back.1) / u).abs() < case.steady {
+                    break;
+                }
+            }
         }
-    }
-    if !finished {
         session.finish(comm, &flow, &dl, driver(&history))?;
     }
     let u = history.last().expect("one step at least").1;

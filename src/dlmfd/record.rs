@@ -69,24 +69,44 @@ pub fn save(comm: &Comm, path: &Path, describe: &str, r: &SphereResult) -> Resul
     })
 }
 
-/// The record of run `describe` at `path`; None when there is no such file.
+/// The record of run `describe` at `path`; None when there is no such file, an
+/// error naming the file when it is another run's or cannot be read.
 pub fn load(path: &Path, describe: &str) -> Result<Option<SphereResult>, DlmfdError> {
+    let Some((found, r)) = read(path)? else {
+        return Ok(None);
+    };
+    if found != describe {
+        return Err(bad(
+            path,
+            format!(
+                "it is the record of another run ({found}), not of this one ({describe}): remove it or choose another --checkpoint folder"
+            ),
+        ));
+    }
+    Ok(Some(r))
+}
+
+fn bad(path: &Path, why: String) -> DlmfdError {
+    DlmfdError::Restart {
+        file: path.to_path_buf(),
+        why,
+    }
+}
+
+/// The record at `path` and the run it names, whichever run that is (a report that
+/// gathers finished runs: the drag curve); None when there is no such file.
+pub fn read(path: &Path) -> Result<Option<(String, SphereResult)>, DlmfdError> {
     if !path.is_file() {
         return Ok(None);
     }
-    let bad = |why: String| DlmfdError::Restart {
-        file: path.to_path_buf(),
-        why,
-    };
+    let bad = |why: String| bad(path, why);
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot be read: {e}")))?;
     let v: Value =
         serde_json::from_str(&text).map_err(|e| bad(format!("corrupt: not JSON ({e})")))?;
-    let found = v["run"].as_str().unwrap_or("(none)");
-    if found != describe {
-        return Err(bad(format!(
-            "it is the record of another run ({found}), not of this one ({describe}): remove it or choose another --checkpoint folder"
-        )));
-    }
+    let run = v["run"]
+        .as_str()
+        .ok_or_else(|| bad("corrupt: it names no run".into()))?
+        .to_string();
     let words = |key: &str, w: usize| {
         v[key]
             .as_str()
@@ -106,7 +126,7 @@ pub fn load(path: &Path, describe: &str) -> Result<Option<SphereResult>, DlmfdEr
         .chunks_exact(3)
         .map(|w| (w[0], w[1], w[2]))
         .collect();
-    Ok(Some(SphereResult {
+    let r = SphereResult {
         cd: s[0],
         reference: s[1],
         cells: s[2] as usize,
@@ -123,7 +143,8 @@ pub fn load(path: &Path, describe: &str) -> Result<Option<SphereResult>, DlmfdEr
         lift,
         cl: s[12],
         st: (!s[13].is_nan()).then_some(s[13]),
-    }))
+    };
+    Ok(Some((run, r)))
 }
 
 #[cfg(test)]
@@ -167,6 +188,10 @@ mod tests {
         let mut r = result();
         save(&comm, &path, "run A", &r).unwrap();
         assert!(same(&load(&path, "run A").unwrap().unwrap(), &r));
+        // read gives it whichever run asks, with the run it names
+        let (run, back) = read(&path).unwrap().unwrap();
+        assert_eq!(run, "run A");
+        assert!(same(&back, &r));
         // no St survives as no St
         r.st = None;
         save(&comm, &path, "run A", &r).unwrap();
@@ -183,6 +208,8 @@ mod tests {
         let e = load(&path, "run A").unwrap_err().to_string();
         assert!(e.contains("result.json") && e.contains("corrupt"), "{e}");
         assert!(load(&dir.join("none.json"), "run A").unwrap().is_none());
+        let e = read(&path).unwrap_err().to_string();
+        assert!(e.contains("result.json") && e.contains("corrupt"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -29,7 +29,7 @@
 //! 120 + 2 × 50 D/U instead of 3 × 120.
 
 use super::session::Checkpointing;
-use super::sphere::{run_checkpointed as run_sphere, SphereBox, SphereRun};
+use super::sphere::{run_checkpointed as run_sphere, SphereBox, SphereResult, SphereRun};
 use super::DlmfdError;
 use crate::flow::validate::{Figure, Report};
 use crate::math::Real;
@@ -68,7 +68,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re1000-wide-8", "DLM/FD fixed sphere, Re 1000, 8 cells per D, the study's wide box (unsteady: mean C_D against 0.47 (5 %), cells against the uniform mesh)"),
     ("sphere-re1000-wide-16", "DLM/FD fixed sphere, Re 1000, 16 cells per D, the study's wide box (unsteady: mean C_D against 0.47 (5 %), cells against the uniform mesh)"),
     ("sphere-re1000-wide-32", "DLM/FD fixed sphere, Re 1000, 32 cells per D, the study's wide box (unsteady: mean C_D against 0.47 (5 %), cells against the uniform mesh)"),
-    ("sphere-drag-curve", "DLM/FD fixed sphere in the wide box at Re 10, 20, 50, 100, 200, 16 cells per D (--quick: 8): C_D against Clift at each, reported; --out DIR writes the PNG of C_D against Re with the Clift curve"),
+    ("sphere-drag-curve", "DLM/FD fixed sphere in the wide box at Re 10, 20, 50, 100, 200, 16 cells per D (--quick: 8): C_D against Clift at each, reported, with the finished runs of the Re 250-1000 studies in the --checkpoint folder (their records); --out DIR writes the PNG of C_D against Re, log-log, one curve per resolution, with the Clift curve"),
     ("cubic-array", "DLM/FD Stokes flow through a simple cubic array (one sphere, periodic cell), c = 0.027, 0.064, 0.125, surface levels 4/5/6: K within 3 % of Zick & Homsy 1982 on the finest"),
     ("cubic-array-4", "the cubic array on surface level 4 only (6-10 cells per D)"),
     ("cubic-array-5", "the cubic array on surface level 5 only (12-20 cells per D)"),
@@ -322,28 +322,11 @@ pub fn run(
     let gate = if re >= 500.0 { gate.max(0.05) } else { gate };
     // Re 250: the issue asks only for the lift; C_D is reported against Clift
     let gate = if re == 250.0 { Real::INFINITY } else { gate };
-    let (reference, source) = if re == 300.0 {
-        (
-            0.656,
-            "VALIDATION.md §1: mean C_D at Re 300, Johnson & Patel 1999",
-        )
-    } else if re >= 500.0 {
-        (
-            if re == 500.0 { 0.55 } else { 0.47 },
-            "VALIDATION.md §1: C_D(500) ≈ 0.55, C_D(1000) ≈ 0.47 [~]",
-        )
-    } else {
-        (
-            super::sphere::clift(re),
-            "VALIDATION.md §1: Clift, Grace & Weber 1978",
-        )
-    };
-    // the wake cap of resolution n: the name's, or in the unsteady studies half the
-    // surface resolution from 32 on (Re 300, 32 cells/D: C_D +0.43 % against the
-    // full wake with 46 % of the cells)
+    let (reference, source) = sphere_reference(re);
+    // the wake cap of resolution n: the name's, or the study's
     let wake_of = |n: u32| match single {
         Some(_) => wake,
-        None if !quick && re >= 300.0 && n >= 32 => n / 2,
+        None if !quick => study_wake(re, n),
         None => 0,
     };
     // a study's run keeps the checkpoint of its one-resolution name
@@ -462,6 +445,64 @@ pub fn run(
         ));
     }
     Ok(Report::of(name, figures))
+}
+
+/// The reference C_D of the fixed-sphere study at `re`, and its source.
+fn sphere_reference(re: Real) -> (Real, &'static str) {
+    if re == 300.0 {
+        (
+            0.656,
+            "VALIDATION.md §1: mean C_D at Re 300, Johnson & Patel 1999",
+        )
+    } else if re >= 500.0 {
+        (
+            if re == 500.0 { 0.55 } else { 0.47 },
+            "VALIDATION.md §1: C_D(500) ≈ 0.55, C_D(1000) ≈ 0.47 [~]",
+        )
+    } else {
+        (
+            super::sphere::clift(re),
+            "VALIDATION.md §1: Clift, Grace & Weber 1978",
+        )
+    }
+}
+
+/// The wake cap of a fixed-sphere study's run at n cells/D (0: none): in the
+/// unsteady studies (Re ≥ 300) half the surface resolution from 32 on (Re 300,
+/// 32 cells/D: C_D +0.43 % against the full wake with 46 % of the cells).
+fn study_wake(re: Real, n: u32) -> u32 {
+    if re >= 300.0 && n >= 32 {
+        n / 2
+    } else {
+        0
+    }
+}
+
+/// For each resolution (cells/D), the (Re, result) of the study runs made at it.
+type StudyRuns = Vec<(u32, Vec<(Real, SphereResult)>)>;
+
+/// The finished runs of the fixed-sphere studies above Re 200 in the folder of `ck`
+/// (their records, `record.rs`; nothing is run), by resolution: for each n with
+/// any, the (Re, result) of each study that has its run at n cells/D.
+fn study_records(ck: Option<&Checkpointing>) -> Result<StudyRuns, DlmfdError> {
+    let Some(c) = ck else {
+        return Ok(Vec::new());
+    };
+    let mut by_n = Vec::new();
+    for n in [8, 16, 32, 64] {
+        let mut runs = Vec::new();
+        for re in [250.0, 300.0, 500.0, 1000.0] {
+            let stem = one_resolution_name(&format!("sphere-re{re}"), true, n, study_wake(re, n));
+            let path = c.dir.join(format!("{stem}.dlmfd.result.json"));
+            if let Some((_, r)) = super::record::read(&path)? {
+                runs.push((re, r));
+            }
+        }
+        if !runs.is_empty() {
+            by_n.push((n, runs));
+        }
+    }
+    Ok(by_n)
 }
 
 /// The one-resolution name of a fixed-sphere study's run at n cells/D with the wake
@@ -618,6 +659,7 @@ fn ten_cate(
                 x_label: "t (s)",
                 y_label: "settling speed (m/s)",
                 curves: &cs,
+                log_x: false,
                 log_y: false,
             },
         )
@@ -713,7 +755,9 @@ fn cubic_array(
 }
 
 /// `sphere-drag-curve`: C_D at Re 10..200 beside Clift's curve (reported, no gate:
-/// the gated figures are the studies'); the PNG with `--out`.
+/// the gated figures are the studies'), with the finished runs of the Re 250–1000
+/// studies that the `--checkpoint` folder holds (`study_records`), one curve per
+/// resolution; the PNG, log–log, with `--out`.
 fn drag_curve(
     comm: &Comm,
     name: &str,
@@ -722,48 +766,68 @@ fn drag_curve(
     ck: Option<&Checkpointing>,
 ) -> Result<Report, DlmfdError> {
     let n = if quick { 8 } else { 16 };
-    let source = "VALIDATION.md §1: Clift, Grace & Weber 1978";
+    // C_D against the study's reference, reported
+    let cd_figure = |tag: String, re: Real, r: &SphereResult| {
+        let (reference, source) = sphere_reference(re);
+        let inf = Real::INFINITY;
+        figure(
+            tag, "C_D", r.cd, reference, inf, source, r.cells, r.steps, r.wall_s,
+        )
+    };
     let mut figures = Vec::new();
     let mut points = Vec::new();
     for re in [10.0, 20.0, 50.0, 100.0, 200.0] {
         let case = SphereRun::new(re, n, SphereBox::Wide)?;
         let file = format!("{name}-re{re}-{n}");
         let r = run_sphere(comm, &case, ck, &file)?;
-        let tag = format!("{name} Re {re} {n} cells/D");
-        figures.push(figure(
-            tag,
-            "C_D",
-            r.cd,
-            super::sphere::clift(re),
-            Real::INFINITY,
-            source,
-            r.cells,
-            r.steps,
-            r.wall_s,
-        ));
+        figures.push(cd_figure(format!("{name} Re {re} {n} cells/D"), re, &r));
         points.push((re, r.cd));
+    }
+    let studies = study_records(ck)?;
+    let mut curves_of: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+    let mut merged = false;
+    for (m, runs) in &studies {
+        for (re, r) in runs {
+            let tag = format!("{name} study Re {re} {m} cells/D (record)");
+            figures.push(cd_figure(tag, *re, r));
+        }
+        let mut pts: Vec<(Real, Real)> = runs.iter().map(|(re, r)| (*re, r.cd)).collect();
+        if *m == n {
+            // the resolution of the curve's own runs: one line from Re 10
+            pts.splice(0..0, points.iter().copied());
+            merged = true;
+        }
+        curves_of.push((format!("octograin DLM/FD, {m} cells/D"), pts));
+    }
+    if !merged {
+        curves_of.insert(0, (format!("octograin DLM/FD, {n} cells/D"), points));
     }
     if let (Some(dir), true) = (out, comm.is_root()) {
         use crate::io::plot::{write_png, Curve, Plot};
-        let clift: Vec<(Real, Real)> = (0..=95)
+        let re_max = curves_of
+            .iter()
+            .flat_map(|(_, p)| p.iter().map(|q| q.0))
+            .fold(200.0, Real::max);
+        // Clift's curve at 200 points evenly spaced in log Re
+        let clift: Vec<(Real, Real)> = (0..=200)
             .map(|i| {
-                let re = 10.0 + 2.0 * i as Real;
+                let re = 10.0 * (re_max / 10.0).powf(i as Real / 200.0);
                 (re, super::sphere::clift(re))
             })
             .collect();
-        let label = format!("octograin DLM/FD, {n} cells/D");
-        let curves = [
-            Curve {
-                label: &label,
-                points: &points,
+        let mut curves: Vec<Curve> = curves_of
+            .iter()
+            .map(|(label, pts)| Curve {
+                label,
+                points: pts,
                 reference: false,
-            },
-            Curve {
-                label: "Clift, Grace & Weber 1978",
-                points: &clift,
-                reference: true,
-            },
-        ];
+            })
+            .collect();
+        curves.push(Curve {
+            label: "Clift, Grace & Weber 1978",
+            points: &clift,
+            reference: true,
+        });
         let path = dir.join("sphere-drag-curve.png");
         write_png(
             &path,
@@ -772,6 +836,7 @@ fn drag_curve(
                 x_label: "Re = U d / nu",
                 y_label: "C_D",
                 curves: &curves,
+                log_x: true,
                 log_y: true,
             },
         )

@@ -384,6 +384,7 @@ fn write_monitor(rows: &[Row], csv: &Path, png: &Path, name: &str) -> Result<(),
             x_label: "t (s)",
             y_label: "kinetic energy (J)",
             curves: &curves,
+            log_x: false,
             log_y: true,
         },
     )

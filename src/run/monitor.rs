@@ -114,6 +114,7 @@ impl Monitor {
                 x_label: "t (s)",
                 y_label: "kinetic energy per volume (m²/s²)",
                 curves: &curves,
+                log_x: false,
                 log_y: true,
             },
         )

@@ -26,7 +26,7 @@ fn forced_blow_up_stops_cleanly_and_resumes_from_the_last_checkpoint() {
         cfl_limit: 1.5,
         ..FlowParams::default()
     };
-    let swirl = |x: [f64; 3]| [0.1 * (6.283 * x[1]).sin(), 0.0, 0.0];
+    let swirl = |x: [f64; 3]| [0.1 * (std::f64::consts::TAU * x[1]).sin(), 0.0, 0.0];
     let mut flow = Flow::new(
         &c,
         tree.clone(),
