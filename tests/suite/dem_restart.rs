@@ -44,12 +44,7 @@ checkpoint_every = 800
 "#;
 
 fn opts(out: &Path, restart: Option<PathBuf>) -> RunOptions {
-    RunOptions {
-        out_dir: Some(out.to_path_buf()),
-        restart,
-        progress: false,
-        case_path: "dem_restart.toml".into(),
-    }
+    crate::common::run_options("dem_restart.toml", out, restart)
 }
 
 #[test]

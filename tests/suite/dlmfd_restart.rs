@@ -21,20 +21,11 @@ const CUBE_AND_SPHERE: &str = include_str!("../cases/good/dlmfd_cube_and_sphere.
 const DEMO: &str = include_str!("../../cases/dlmfd_demo.toml");
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("dlmfd_restart_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch("dlmfd_restart", name)
 }
 
 fn opts(out: &Path, restart: Option<PathBuf>) -> RunOptions {
-    RunOptions {
-        out_dir: Some(out.to_path_buf()),
-        restart,
-        progress: false,
-        case_path: "dlmfd_restart.toml".into(),
-    }
+    crate::common::run_options("dlmfd_restart.toml", out, restart)
 }
 
 fn cube_and_sphere() -> Case {

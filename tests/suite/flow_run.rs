@@ -44,20 +44,11 @@ checkpoint_every = 4
 "#;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("flow_run_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch("flow_run", name)
 }
 
 fn opts(out: &Path, restart: Option<PathBuf>) -> RunOptions {
-    RunOptions {
-        out_dir: Some(out.to_path_buf()),
-        restart,
-        progress: false,
-        case_path: "abc.toml".into(),
-    }
+    crate::common::run_options("abc.toml", out, restart)
 }
 
 /// The relative kinetic-energy error at the end against the exact decay.

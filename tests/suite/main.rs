@@ -2,6 +2,8 @@
 //! HDF5 and MPI in place of one per file (`cargo test --test suite NAME::` runs the
 //! tests of one module). Each module names its reference at its top.
 
+mod common;
+
 mod case_files;
 mod dem_contacts;
 mod dem_cylinder;

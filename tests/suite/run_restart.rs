@@ -33,20 +33,11 @@ checkpoint_every = 2
 "#;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("run_restart_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch("run_restart", name)
 }
 
 fn opts(out: &Path, restart: Option<PathBuf>) -> RunOptions {
-    RunOptions {
-        out_dir: Some(out.to_path_buf()),
-        restart,
-        progress: false,
-        case_path: "restart.toml".into(),
-    }
+    crate::common::run_options("restart.toml", out, restart)
 }
 
 #[test]
