@@ -14,6 +14,31 @@ pub fn scratch(module: &str, name: &str) -> PathBuf {
     d
 }
 
+/// A fresh folder for one test (`scratch`), removed when the test passes, kept for
+/// inspection when it fails.
+pub struct Scratch(PathBuf);
+
+impl Scratch {
+    pub fn new(module: &str, name: &str) -> Scratch {
+        Scratch(scratch(module, name))
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
 /// The options of a quiet run of the case `case_path` into `out`, resumed from
 /// `restart` when given.
 pub fn run_options(case_path: &str, out: &Path, restart: Option<PathBuf>) -> RunOptions {

@@ -9,7 +9,7 @@ use octograin::io::{
     read_checkpoint, tmp_path, write_checkpoint, Checkpoint, IoError, CHECKPOINT_FORMAT_VERSION,
 };
 use octograin::parallel::Comm;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A value no other stored number shares, so its bytes can be found in the file.
 const MARKER: f64 = 1234.5678;
@@ -40,36 +40,9 @@ fn sample() -> Checkpoint {
     }
 }
 
+use crate::common::Scratch;
+
 const PREFIX: &str = "io_checkpoint";
-
-/// A fresh directory for one test, unique to this process (other test runs may share
-/// the target directory); removed when the test passes, kept for inspection if not.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-            .join(format!("{PREFIX}-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
 
 fn bits(ck: &Checkpoint) -> Vec<u64> {
     let mut v = vec![ck.time.to_bits(), ck.root_size.to_bits()];
@@ -105,7 +78,7 @@ fn assert_names_file(err: &IoError, path: &Path) {
 
 #[test]
 fn round_trip_is_bit_identical() {
-    let dir = Scratch::new("roundtrip");
+    let dir = Scratch::new(PREFIX, "roundtrip");
     let path = dir.join("run.ck.h5");
     let ck = sample();
     write_checkpoint(&Comm::Serial, &path, &ck).unwrap();
@@ -120,7 +93,7 @@ fn round_trip_is_bit_identical() {
 
 #[test]
 fn empty_checkpoint_round_trips() {
-    let dir = Scratch::new("empty");
+    let dir = Scratch::new(PREFIX, "empty");
     let path = dir.join("run.ck.h5");
     let ck = Checkpoint {
         leaves: vec![],
@@ -134,7 +107,7 @@ fn empty_checkpoint_round_trips() {
 
 #[test]
 fn truncated_file_is_refused_naming_the_path() {
-    let dir = Scratch::new("truncated");
+    let dir = Scratch::new(PREFIX, "truncated");
     let path = dir.join("run.ck.h5");
     write_checkpoint(&Comm::Serial, &path, &sample()).unwrap();
     let len = std::fs::metadata(&path).unwrap().len();
@@ -154,7 +127,7 @@ fn truncated_file_is_refused_naming_the_path() {
 
 #[test]
 fn flipped_byte_in_the_data_is_caught_by_the_checksum() {
-    let dir = Scratch::new("flipped");
+    let dir = Scratch::new(PREFIX, "flipped");
     let path = dir.join("run.ck.h5");
     write_checkpoint(&Comm::Serial, &path, &sample()).unwrap();
     let mut bytes = std::fs::read(&path).unwrap();
@@ -176,7 +149,7 @@ fn flipped_byte_in_the_data_is_caught_by_the_checksum() {
 
 #[test]
 fn missing_file_is_refused() {
-    let dir = Scratch::new("missing");
+    let dir = Scratch::new(PREFIX, "missing");
     let path = dir.join("run.ck.h5");
     let err = read_checkpoint(&Comm::Serial, &path).unwrap_err();
     assert!(matches!(err, IoError::Missing { .. }), "{err}");
@@ -185,7 +158,7 @@ fn missing_file_is_refused() {
 
 #[test]
 fn file_that_is_not_hdf5_is_refused() {
-    let dir = Scratch::new("text");
+    let dir = Scratch::new(PREFIX, "text");
     let path = dir.join("run.ck.h5");
     std::fs::write(&path, "this is a case file, not a checkpoint\n").unwrap();
     let err = read_checkpoint(&Comm::Serial, &path).unwrap_err();
@@ -195,7 +168,7 @@ fn file_that_is_not_hdf5_is_refused() {
 
 #[test]
 fn failed_write_leaves_the_previous_checkpoint_intact() {
-    let dir = Scratch::new("failed-write");
+    let dir = Scratch::new(PREFIX, "failed-write");
     let path = dir.join("run.ck.h5");
     let first = sample();
     write_checkpoint(&Comm::Serial, &path, &first).unwrap();
@@ -212,7 +185,7 @@ fn failed_write_leaves_the_previous_checkpoint_intact() {
 
 #[test]
 fn invalid_checkpoint_is_not_written() {
-    let dir = Scratch::new("invalid");
+    let dir = Scratch::new(PREFIX, "invalid");
     let path = dir.join("run.ck.h5");
     let first = sample();
     write_checkpoint(&Comm::Serial, &path, &first).unwrap();
@@ -226,7 +199,7 @@ fn invalid_checkpoint_is_not_written() {
 
 /// Write a good checkpoint, then damage it with `edit` through the HDF5 library.
 fn edited(name: &str, edit: impl FnOnce(&hdf5::File)) -> IoError {
-    let dir = Scratch::new(name);
+    let dir = Scratch::new(PREFIX, name);
     let path = dir.join("run.ck.h5");
     write_checkpoint(&Comm::Serial, &path, &sample()).unwrap();
     {

@@ -66,36 +66,9 @@ fn field(m: &Mesh) -> Vec<f64> {
         .collect()
 }
 
+use crate::common::Scratch;
+
 const PREFIX: &str = "io_vtkhdf";
-
-/// A fresh directory for one test, unique to this process (other test runs may share
-/// the target directory); removed when the test passes, kept for inspection if not.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-            .join(format!("{PREFIX}-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
 
 /// The project venv (scripts/setup.sh), or `$OCTOGRAIN_PYTHON`.
 fn venv_python() -> Option<PathBuf> {
@@ -110,7 +83,7 @@ fn venv_python() -> Option<PathBuf> {
 fn written_file_has_the_vtkhdf_layout() {
     let m = two_level_mesh();
     let p = field(&m);
-    let dir = Scratch::new("layout");
+    let dir = Scratch::new(PREFIX, "layout");
     let path = dir.join("mesh.vtkhdf");
     write_unstructured(&Comm::Serial, &path, &m.block(), &[("p", &p)]).unwrap();
     assert!(
@@ -182,7 +155,7 @@ fn h5py_and_vtk_reader_see_the_cells_and_field() {
     };
     let m = two_level_mesh();
     let p = field(&m);
-    let dir = Scratch::new("vtk");
+    let dir = Scratch::new(PREFIX, "vtk");
     let path = dir.join("mesh.vtkhdf");
     write_unstructured(
         &Comm::Serial,
@@ -216,7 +189,7 @@ fn h5py_and_vtk_reader_see_the_cells_and_field() {
 fn field_of_the_wrong_length_is_refused_and_writes_nothing() {
     let m = two_level_mesh();
     let short = vec![0.0; m.sizes.len() - 1];
-    let dir = Scratch::new("short");
+    let dir = Scratch::new(PREFIX, "short");
     let path = dir.join("mesh.vtkhdf");
     let err = write_unstructured(&Comm::Serial, &path, &m.block(), &[("p", &short)]).unwrap_err();
     assert!(matches!(err, IoError::InvalidData { .. }), "{err}");
@@ -230,7 +203,7 @@ fn field_of_the_wrong_length_is_refused_and_writes_nothing() {
 #[test]
 fn reserved_field_name_is_refused() {
     let m = two_level_mesh();
-    let dir = Scratch::new("reserved");
+    let dir = Scratch::new(PREFIX, "reserved");
     let path = dir.join("mesh.vtkhdf");
     let err =
         write_unstructured(&Comm::Serial, &path, &m.block(), &[("level", &m.sizes)]).unwrap_err();
@@ -241,7 +214,7 @@ fn reserved_field_name_is_refused() {
 fn failed_write_keeps_the_previous_file() {
     let m = two_level_mesh();
     let p = field(&m);
-    let dir = Scratch::new("keep");
+    let dir = Scratch::new(PREFIX, "keep");
     let path = dir.join("mesh.vtkhdf");
     write_unstructured(&Comm::Serial, &path, &m.block(), &[("p", &p)]).unwrap();
     let before = std::fs::read(&path).unwrap();
@@ -259,7 +232,7 @@ fn empty_mesh_is_a_valid_file() {
         sizes: vec![],
         levels: vec![],
     };
-    let dir = Scratch::new("empty");
+    let dir = Scratch::new(PREFIX, "empty");
     let path = dir.join("mesh.vtkhdf");
     write_unstructured(&Comm::Serial, &path, &m.block(), &[("p", &[])]).unwrap();
     let f = hdf5::File::open(&path).unwrap();
