@@ -73,7 +73,7 @@ pub fn measure_adaptive(
     adaptive: Option<Adaptive>,
 ) -> Result<Record, crate::Error> {
     let d = tree.domain().clone();
-    let part = Partition::uniform(&tree, comm.size());
+    let part = Partition::by_work(&tree, comm.size(), |_| 0.0);
     let t0 = Instant::now();
     let params = FlowParams {
         nu: 0.01,

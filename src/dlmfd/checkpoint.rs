@@ -28,7 +28,7 @@
 //! from the mesh and the particles, as the uninterrupted run builds it at its next
 //! step (or kept it: the same points from the same mesh and positions), and the
 //! tree is split by the multiplier points as at the start (`points::
-//! partition_weight`); the coupled step being independent of the partition (the
+//! points_weight`, `Partition::by_work`); the coupled step being independent of the partition (the
 //! 1-rank and 2-rank runs agree bit for bit), the resumed run continues bit for
 //! bit on any number of ranks.
 //!
@@ -37,7 +37,7 @@
 //! flow run's), or when its particles, domain or format are not the case's.
 
 use super::coupling::{Dlmfd, ForceRecord};
-use super::points::partition_weight;
+use super::points::points_weight;
 use super::setup::Setup;
 use super::{DlmfdError, Particle};
 use crate::flow::checkpoint::meta;
@@ -251,8 +251,8 @@ pub fn load(comm: &Comm, path: &Path, setup: &Setup) -> Result<Resumed, DlmfdErr
     let params = setup.params.clone();
     let alpha = params.alpha;
     let flow = Flow::load_from(comm, &ck, path, setup.bc, setup.flow.clone(), |t| {
-        Partition::by_weight(t, comm.size(), |i| {
-            partition_weight(d, &particles, alpha, t.key(i))
+        Partition::by_work(t, comm.size(), |i| {
+            points_weight(d, &particles, alpha, t.key(i))
         })
     })?;
     let constraint = params.constraint(comm, &flow, &particles)?;

@@ -277,7 +277,7 @@ impl Dlmfd {
     }
 
     /// Adapt `flow` to the wavelet criterion and the particles' surface shells,
-    /// repartition by the multiplier points (`points::partition_weight`), and
+    /// repartition by the flow's work and the multiplier points (`points::points_weight`), and
     /// rebuild the constraint on the new mesh.
     pub fn adapt(
         &mut self,
@@ -292,7 +292,7 @@ impl Dlmfd {
             comm,
             adapt,
             |k| refine.target(&domain, ps, k),
-            |k| super::points::partition_weight(&domain, ps, alpha, k),
+            |k| super::points::points_weight(&domain, ps, alpha, k),
         )?;
         self.anchors = ps.iter().map(|p| (p.centre, p.orientation)).collect();
         self.refresh(comm, flow)

@@ -148,15 +148,16 @@ mod tests {
     }
 }
 
-/// Partition weight of leaf `k`: 1 for the cell plus the multiplier points it
-/// carries (p4est's "1 + particles"): one interior point when its centre is inside
-/// a particle, and the boundary points of a cell the surface cuts, (h/(αh))² =
-/// 1/α² of them (the surface area in the cell over the point spacing squared).
-/// An estimate from the geometry alone, so the same before and after an adapt.
-pub fn partition_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
+/// The multiplier points leaf `k` carries, its weight in the partition beyond the
+/// flow's work (`Partition::by_work`; p4est's "1 + particles"): one interior point
+/// when its centre is inside a particle, and the boundary points of a cell the
+/// surface cuts, (h/(αh))² = 1/α² of them (the surface area in the cell over the
+/// point spacing squared). An estimate from the geometry alone, so the same before
+/// and after an adapt.
+pub fn points_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
     let x = domain.cell_centre(k);
     let h = domain.cell_size(k.level());
-    let mut w = 1.0;
+    let mut w = 0.0;
     for p in particles {
         let r = super::particle::norm(super::particle::sub(x, p.centre));
         if r - p.bounding_radius() > h {

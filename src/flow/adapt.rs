@@ -16,7 +16,7 @@ use crate::math::Real;
 use crate::octree::refine::LevelBounds;
 use crate::octree::{Key, Mark};
 use crate::parallel::adapt::adapt_fields_with;
-use crate::parallel::Comm;
+use crate::parallel::{Comm, Partition};
 use rayon::prelude::*;
 
 /// How the mesh follows the flow.
@@ -80,16 +80,17 @@ impl Flow {
         params: &AdaptParams,
         target: T,
     ) -> Result<Option<AdaptStats>, FlowError> {
-        self.adapt_weighted(comm, params, target, |_| 1.0)
+        self.adapt_weighted(comm, params, target, |_| 0.0)
     }
 
-    /// `adapt`, repartitioning by `weight(key)` per new leaf (1: by cells).
+    /// `adapt`, repartitioning by the solver's work (`Partition::by_work`) plus
+    /// `extra(key)` per new leaf (the particle models' multiplier points).
     pub fn adapt_weighted<T: Fn(Key) -> Option<u8> + Sync, W: Fn(Key) -> Real>(
         &mut self,
         comm: &Comm,
         params: &AdaptParams,
         target: T,
-        weight: W,
+        extra: W,
     ) -> Result<Option<AdaptStats>, FlowError> {
         let n = self.n_own();
         let w = wavelet(&self.mesh, &self.u);
@@ -142,7 +143,7 @@ impl Flow {
             &marks,
             bounds,
             &mut fields,
-            |t, i| weight(t.key(i)),
+            |t| Partition::by_work(t, comm.size(), |i| extra(t.key(i))),
         ) else {
             return Ok(None);
         };

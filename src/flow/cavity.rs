@@ -121,7 +121,7 @@ fn run_steady<F: Fn(Vec3) -> Vec3>(
     let t0 = Instant::now();
     let d = tree.domain().clone();
     let cells = tree.len();
-    let part = Partition::uniform(&tree, comm.size());
+    let part = Partition::by_work(&tree, comm.size(), |_| 0.0);
     let mut bc = Boundaries::walls(&d);
     bc.sides[3] = Wall::NoSlip {
         velocity: [LID, 0.0, 0.0],

@@ -160,7 +160,7 @@ impl Flow {
             });
         }
         Flow::load_from(comm, &ck, path, bc, params, |t| {
-            Partition::uniform(t, comm.size())
+            Partition::by_work(t, comm.size(), |_| 0.0)
         })
     }
 

@@ -116,7 +116,7 @@ pub fn build(comm: &Comm, case: &Case) -> Result<Flow, crate::Error> {
         .ok_or_else(|| crate::Error::UnknownCase("the case has no [flow] table".into()))?;
     let tree = mesh::initial(case)?;
     let d = tree.domain().clone();
-    let part = Partition::uniform(&tree, comm.size());
+    let part = Partition::by_work(&tree, comm.size(), |_| 0.0);
     let flow = Flow::new(
         comm,
         tree,

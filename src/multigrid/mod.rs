@@ -229,6 +229,11 @@ impl Multigrid {
     pub fn bytes(&self) -> usize {
         self.levels.iter().map(|l| l.bytes()).sum()
     }
+    /// Owned cells summed over the levels: what the V-cycles smooth on this rank
+    /// (`parallel::partition::hierarchy_cells` predicts it from the tree alone).
+    pub fn owned_cells(&self) -> usize {
+        self.levels.iter().map(|l| l.n_own()).sum()
+    }
     /// Owned cells on the finest level.
     pub fn n_own(&self) -> usize {
         self.levels[0].n_own()

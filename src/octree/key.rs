@@ -140,6 +140,15 @@ impl Key {
         (self.morton() >> shift) == (other.morton() >> shift)
     }
 
+    /// The coarsest level whose cell holding this one shares its lower corner: this
+    /// cell is the first (lowest-key) descendant of its ancestors on every level from
+    /// this one to its own.
+    #[inline]
+    pub fn coarsest_corner_level(self) -> u8 {
+        let aligned = (self.morton().trailing_zeros().min(3 * MAX_LEVEL as u32) / 3) as u8;
+        MAX_LEVEL.saturating_sub(aligned).min(self.level())
+    }
+
     /// The ancestor (or self) at `level`.
     pub fn ancestor(self, level: u8) -> Key {
         debug_assert!(level <= self.level());
@@ -152,6 +161,20 @@ impl Key {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn coarsest_corner_level_is_where_the_lower_corner_stops_being_shared() {
+        // exact: a cell shares its lower corner with its ancestor at level l exactly
+        // when that ancestor's first descendant chain reaches it
+        let k = Key::new(0, [0, 0, 0], 7);
+        assert_eq!(k.coarsest_corner_level(), 0);
+        let c = Key::new(2, [0, 1 << 12, 0], 5); // second child of its level-3 ancestor
+        for l in 0..=5 {
+            let shares = c.ancestor(l).anchor() == c.anchor();
+            assert_eq!(shares, l >= c.coarsest_corner_level(), "level {l}");
+        }
+        assert_eq!(c.coarsest_corner_level(), 4);
+    }
 
     #[test]
     fn parent_sorts_before_children_and_children_are_contiguous() {

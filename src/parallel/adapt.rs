@@ -34,14 +34,14 @@ pub fn adapt_fields<W: Fn(usize) -> f64>(
         marks,
         bounds,
         fields,
-        |_, i| weight(i),
+        |t| Partition::by_weight(t, comm.size(), &weight),
     )
 }
 
-/// `adapt_fields` with the weight given the new tree and a leaf index of it (a
-/// weight by the leaf's key or position: the particle models' multiplier points).
+/// `adapt_fields` with the new partition made by `partition` from the new tree (the
+/// flow's `Partition::by_work`, with the particle models' multiplier points).
 #[allow(clippy::too_many_arguments)]
-pub fn adapt_fields_with<W: Fn(&Tree, usize) -> f64>(
+pub fn adapt_fields_with<P: FnOnce(&Tree) -> Partition>(
     comm: &Comm,
     tree: &mut Tree,
     part: &mut Partition,
@@ -49,7 +49,7 @@ pub fn adapt_fields_with<W: Fn(&Tree, usize) -> f64>(
     marks: &[Mark],
     bounds: LevelBounds,
     fields: &mut [Vec<f64>],
-    weight: W,
+    partition: P,
 ) -> Option<Remap> {
     let (layout, exchange) = ghost::leaf_ghosts(comm, part, tree, ghost_depth.max(1));
     let locals: Vec<Vec<f64>> = fields
@@ -67,7 +67,7 @@ pub fn adapt_fields_with<W: Fn(&Tree, usize) -> f64>(
         return None;
     }
     let (lo, hi) = part.range(tree.leaves(), comm.rank());
-    let new_part = Partition::by_weight(tree, comm.size(), |i| weight(tree, i));
+    let new_part = partition(tree);
     for (f, local) in fields.iter_mut().zip(&locals) {
         let read = |g: usize| {
             local[layout

@@ -10,6 +10,7 @@
 use octograin::bench::poisson::{measure, refined_once, shell_mesh};
 use octograin::multigrid::{Multigrid, Params, Problem, Side};
 use octograin::octree::{Domain, Tree};
+use octograin::parallel::partition::hierarchy_cells;
 use octograin::parallel::{Comm, Partition};
 
 fn params() -> Params {
@@ -57,6 +58,32 @@ fn adapted_shell_band_converges_at_second_order() {
         "flux sum {}",
         b.flux_sum_relative
     );
+}
+
+/// The partition's work model counts the hierarchy's cells from the tree alone; on
+/// an adapted band with four level jumps the count is exact (a cell of a coarse level
+/// is owned by the leaf at its lower corner, so the counts partition the cells).
+#[test]
+fn hierarchy_cells_count_the_levels_exactly() {
+    let c = Comm::Serial;
+    let tree = shell_mesh(2);
+    let part = Partition::uniform(&tree, 1);
+    let beta = |_: [f64; 3]| 1.0;
+    let problem = Problem {
+        beta: &beta,
+        lambda: 0.0,
+        sides: [Side::Neumann; 6],
+        boundary_value: None,
+    };
+    let mg = Multigrid::new(&c, &tree, &part, &problem, Params::default());
+    let depth = tree.max_level();
+    let predicted: u64 = tree
+        .leaves()
+        .iter()
+        .map(|&k| hierarchy_cells(k, depth) as u64)
+        .sum();
+    assert_eq!(predicted, mg.owned_cells() as u64);
+    assert!(mg.owned_cells() > tree.len() + tree.len() / 8);
 }
 
 #[test]
