@@ -13,6 +13,17 @@ use octograin::octree::{Domain, Tree};
 use octograin::parallel::partition::hierarchy_cells;
 use octograin::parallel::{Comm, Partition};
 
+/// The problem of coefficient β and shift λ, with every side of kind `side` and
+/// zero boundary values.
+fn problem(beta: &(dyn Fn([f64; 3]) -> f64 + Sync), lambda: f64, side: Side) -> Problem<'_> {
+    Problem {
+        beta,
+        lambda,
+        sides: [side; 6],
+        boundary_value: None,
+    }
+}
+
 fn params() -> Params {
     Params {
         tolerance: 1e-11,
@@ -69,12 +80,7 @@ fn hierarchy_cells_count_the_levels_exactly() {
     let tree = shell_mesh(2);
     let part = Partition::uniform(&tree, 1);
     let beta = |_: [f64; 3]| 1.0;
-    let problem = Problem {
-        beta: &beta,
-        lambda: 0.0,
-        sides: [Side::Neumann; 6],
-        boundary_value: None,
-    };
+    let problem = problem(&beta, 0.0, Side::Neumann);
     let mg = Multigrid::new(&c, &tree, &part, &problem, Params::default());
     let depth = tree.max_level();
     let predicted: u64 = tree
@@ -92,12 +98,7 @@ fn fluxes_telescope_across_level_jumps() {
     let tree = shell_mesh(2);
     let part = Partition::uniform(&tree, 1);
     let beta = |x: [f64; 3]| 1.0 + x[0] * x[1] + 0.5 * x[2];
-    let problem = Problem {
-        beta: &beta,
-        lambda: 0.0,
-        sides: [Side::Neumann; 6],
-        boundary_value: None,
-    };
+    let problem = problem(&beta, 0.0, Side::Neumann);
     let mut mg = Multigrid::new(&c, &tree, &part, &problem, Params::default());
     let phi: Vec<f64> = (0..tree.len())
         .map(|i| {
@@ -123,12 +124,7 @@ fn dirichlet_solution_matches_exact() {
         let tree = Tree::uniform(Domain::unit_cube(), l);
         let part = Partition::uniform(&tree, 1);
         let beta = |_x: [f64; 3]| 1.0;
-        let problem = Problem {
-            beta: &beta,
-            lambda: 0.0,
-            sides: [Side::Dirichlet; 6],
-            boundary_value: None,
-        };
+        let problem = problem(&beta, 0.0, Side::Dirichlet);
         let mut mg = Multigrid::new(&c, &tree, &part, &problem, params());
         let ex = |x: [f64; 3]| (PI * x[0]).sin() * (PI * x[1]).sin() * (PI * x[2]).sin();
         let f: Vec<f64> = (0..tree.len())
@@ -151,12 +147,7 @@ fn non_convergence_is_an_error_with_numbers() {
     let tree = Tree::uniform(Domain::unit_cube(), 4);
     let part = Partition::uniform(&tree, 1);
     let beta = |_x: [f64; 3]| 1.0;
-    let problem = Problem {
-        beta: &beta,
-        lambda: 0.0,
-        sides: [Side::Dirichlet; 6],
-        boundary_value: None,
-    };
+    let problem = problem(&beta, 0.0, Side::Dirichlet);
     let mut mg = Multigrid::new(
         &c,
         &tree,
@@ -192,12 +183,7 @@ fn a_dominant_shift_is_solved_by_sweeps_to_the_v_cycles_answer() {
     let h = 1.0 / (1u64 << finest) as f64;
     let lambda = -6.0 / (0.3 * h * h);
     let beta = |_x: [f64; 3]| 1.0;
-    let problem = Problem {
-        beta: &beta,
-        lambda,
-        sides: [Side::Neumann; 6],
-        boundary_value: None,
-    };
+    let problem = problem(&beta, lambda, Side::Neumann);
     let ex =
         |x: [f64; 3]| (2.0 * PI * x[0]).cos() * (2.0 * PI * x[1]).cos() * (2.0 * PI * x[2]).cos();
     let f: Vec<f64> = (0..tree.len())
