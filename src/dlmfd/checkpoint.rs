@@ -27,10 +27,10 @@
 //! history (a spring–dashpot on the current overlap). The constraint B is rebuilt
 //! from the mesh and the particles, as the uninterrupted run builds it at its next
 //! step (or kept it: the same points from the same mesh and positions), and the
-//! tree is split by the multiplier points as at the start (`points::
-//! points_weight`, `Partition::by_work`); the coupled step being independent of the partition (the
-//! 1-rank and 2-rank runs agree bit for bit), the resumed run continues bit for
-//! bit on any number of ranks.
+//! tree is split by the flow's work and the multiplier points as at the start
+//! (`Partition::by_work`, `points::points_weight`); the coupled step being
+//! independent of the partition (the 1-rank and 2-rank runs agree bit for bit), the
+//! resumed run continues bit for bit on any number of ranks.
 //!
 //! A checkpoint is refused, naming the file, when it cannot be read (missing,
 //! truncated, not HDF5, checksum mismatch: `io`), when it holds no particles (a

@@ -277,8 +277,8 @@ impl Dlmfd {
     }
 
     /// Adapt `flow` to the wavelet criterion and the particles' surface shells,
-    /// repartition by the flow's work and the multiplier points (`points::points_weight`), and
-    /// rebuild the constraint on the new mesh.
+    /// repartition by the flow's work and the multiplier points
+    /// (`points::points_weight`), and rebuild the constraint on the new mesh.
     pub fn adapt(
         &mut self,
         comm: &Comm,

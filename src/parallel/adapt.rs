@@ -26,16 +26,9 @@ pub fn adapt_fields<W: Fn(usize) -> f64>(
     fields: &mut [Vec<f64>],
     weight: W,
 ) -> Option<Remap> {
-    adapt_fields_with(
-        comm,
-        tree,
-        part,
-        ghost_depth,
-        marks,
-        bounds,
-        fields,
-        |t| Partition::by_weight(t, comm.size(), &weight),
-    )
+    adapt_fields_with(comm, tree, part, ghost_depth, marks, bounds, fields, |t| {
+        Partition::by_weight(t, comm.size(), &weight)
+    })
 }
 
 /// `adapt_fields` with the new partition made by `partition` from the new tree (the

@@ -104,4 +104,3 @@ impl Partition {
         (lo, hi.max(lo))
     }
 }
-
