@@ -147,6 +147,9 @@ pub enum ParticleShape {
     Cube,
     /// The convex hull of `vertices`.
     Polyhedron,
+    /// The union of the convex hulls `parts`, glued where they touch: a non-convex
+    /// particle (an L, a cross, a dumbbell of polyhedra).
+    Composite,
     /// `diameter` (of the sphere of equal volume) and `aspect_ratio` a/b: the
     /// spheroid x²/a² + (y² + z²)/b² = 1 with b = (diameter/2)/(a/b)^(1/3), its
     /// symmetry axis along body x.
@@ -159,6 +162,7 @@ impl ParticleShape {
             ParticleShape::Sphere => "sphere",
             ParticleShape::Cube => "cube",
             ParticleShape::Polyhedron => "polyhedron",
+            ParticleShape::Composite => "composite",
             ParticleShape::Spheroid => "spheroid",
         }
     }
@@ -174,13 +178,14 @@ impl ParticleShape {
             ParticleShape::Sphere => &["diameter"],
             ParticleShape::Cube => &["edge"],
             ParticleShape::Polyhedron => &["vertices"],
+            ParticleShape::Composite => &["parts"],
             ParticleShape::Spheroid => &["diameter", "aspect_ratio"],
         }
     }
 }
 
 /// Every size key of `[[dlmfd.particles]]`.
-pub const SIZE_KEYS: [&str; 4] = ["diameter", "edge", "vertices", "aspect_ratio"];
+pub const SIZE_KEYS: [&str; 5] = ["diameter", "edge", "vertices", "parts", "aspect_ratio"];
 
 /// How a particle moves (`crate::dlmfd::Motion`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -222,6 +227,10 @@ pub struct ParticleSpec {
     /// Points whose convex hull is the particle (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertices: Option<Vec<Vec3>>,
+    /// The convex parts of a composite, each the points of its hull (m), in one
+    /// frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parts: Option<Vec<Vec<Vec3>>>,
     /// Density (kg/m³).
     pub density: Real,
     /// Centre of mass (m).

@@ -174,6 +174,11 @@ pub(crate) fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseE
                 c.finite3(&format!("{}[{i}]", at("vertices")), x)?;
             }
         }
+        for (j, part) in p.parts.iter().flatten().enumerate() {
+            for (i, x) in part.iter().enumerate() {
+                c.finite3(&format!("{}[{j}][{i}]", at("parts")), x)?;
+            }
+        }
         c.positive(&at("density"), p.density)?;
         c.finite3(&at("centre"), &p.centre)?;
         let q = p.orientation;

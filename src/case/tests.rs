@@ -417,6 +417,17 @@ motion = "imposed"
 amplitude = [0.0, 0.1, 0.0]
 angular_amplitude = [0.3, 0.0, 0.0]
 frequency = 1.0
+[[dlmfd.particles]]
+shape = "composite"
+parts = [
+  [[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 0.1, 0.0], [0.2, 0.1, 0.0],
+   [0.0, 0.0, 0.1], [0.2, 0.0, 0.1], [0.0, 0.1, 0.1], [0.2, 0.1, 0.1]],
+  [[0.0, 0.0, 0.1], [0.1, 0.0, 0.1], [0.0, 0.1, 0.1], [0.1, 0.1, 0.1],
+   [0.0, 0.0, 0.2], [0.1, 0.0, 0.2], [0.0, 0.1, 0.2], [0.1, 0.1, 0.2]],
+]
+density = 1200.0
+centre = [1.6, 0.5, 0.8]
+motion = "free"
 [flow.adapt]
 every = 2
 "#;
@@ -906,7 +917,10 @@ fn dlmfd_case_maps_onto_the_solver_structs() {
     // reference: the file's own values, and the solver's defaults where it is silent
     let case = parse(FULL_DLMFD, "cases/dlmfd.toml").unwrap();
     let s = crate::dlmfd::setup::build(&case, "cases/dlmfd.toml").unwrap();
-    assert_eq!(s.particles.len(), 4);
+    assert_eq!(s.particles.len(), 5);
+    // the L glued from two boxes: their volumes added, 0.002 + 0.001
+    assert_eq!(s.particles[4].shape.name(), "composite");
+    assert!((s.particles[4].volume() - 0.003).abs() < 1e-15);
     // the spheroid of equal-volume diameter 0.25, a/b = 2: a b^2 = 0.125^3
     let (a, b) = s.particles[3].shape.spheroid_axes().unwrap();
     assert!((a / b - 2.0).abs() < 1e-14 && (a * b * b - 0.125f64.powi(3)).abs() < 1e-15);

@@ -23,7 +23,9 @@
 //! Gravity enters as the buoyant weight: the fluid carries no hydrostatic
 //! pressure. The cell volume fraction inside a particle is φ = clamp(½ − d/h, 0, 1)
 //! from the signed distance d of the cell centre (exact for a plane cut through
-//! the cell centre's normal direction, second order for a curved one).
+//! the cell centre's normal direction, second order for a curved one); a
+//! composite's cells near a glued face count sub-cell centres instead
+//! (`Particle::volume_fraction`).
 //!
 //! Rotation uses the world-frame angular momentum L = R I_b Rᵀ ω with I_b the
 //! principal (diagonal) body inertia: L is stepped by the torque, the orientation
@@ -105,7 +107,7 @@ pub fn fluid_moments(comm: &Comm, flow: &Flow, p: &Particle) -> (Vec3, Vec3) {
         if far > h {
             return 0.0;
         }
-        (0.5 - p.signed_distance(x) / h).clamp(0.0, 1.0)
+        p.volume_fraction(x, h)
     };
     let near: Vec<(usize, Real)> = (0..n)
         .filter_map(|l| {

@@ -168,6 +168,28 @@ impl Particle {
         best
     }
 
+    /// The fraction of the cell of centre `x` and edge `h` inside the particle:
+    /// ½ − d/h clamped to [0, 1], d the signed distance of the centre. A composite's
+    /// distance inside is only a bound near a glued face (the depth in one part, not
+    /// the distance to the body's outside), so there a cell with |d| < h/2 counts
+    /// its 4³ sub-cell centres inside instead.
+    pub fn volume_fraction(&self, x: Vec3, h: Real) -> Real {
+        let d = self.signed_distance(x);
+        if self.shape.parts().len() < 2 || d.abs() >= 0.5 * h {
+            return (0.5 - d / h).clamp(0.0, 1.0);
+        }
+        const N: usize = 4;
+        let at = |i: usize| (i as Real + 0.5) / N as Real - 0.5;
+        let mut inside = 0;
+        for i in 0..N * N * N {
+            let s = [at(i % N), at(i / N % N), at(i / (N * N))];
+            if self.signed_distance(std::array::from_fn(|a| x[a] + s[a] * h)) < 0.0 {
+                inside += 1;
+            }
+        }
+        inside as Real / (N * N * N) as Real
+    }
+
     /// `x` in the body frame, Rᵀ(x − X).
     pub fn to_body(&self, x: Vec3) -> Vec3 {
         let v = self
@@ -312,7 +334,7 @@ pub(crate) fn cross(a: Vec3, b: Vec3) -> Vec3 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -359,6 +381,52 @@ mod tests {
         // across the axis: b + 1 = 2
         let r = |x: Real| Particle::sphere(2.0, 1.0, [1.0 + x, 1.0, 0.0], Motion::Fixed);
         assert!(!p.overlaps(&r(2.05)) && p.overlaps(&r(1.95)));
+    }
+
+    /// An L of two unit-section boxes glued on the square z = 1, 0 ≤ x, y ≤ 1: A =
+    /// [0, 2]×[0, 1]×[0, 1] and B = [0, 1]×[0, 1]×[1, 2] on A's left end, placed so
+    /// that world coordinates are the ones given here (as `dlmfd::setup` places a
+    /// composite: the centre at its centre of mass, turned by its principal frame).
+    pub(crate) fn l_shape() -> Particle {
+        let cuboid = |lo: Vec3, hi: Vec3| -> Vec<Vec3> {
+            (0..8)
+                .map(|c| std::array::from_fn(|a| if (c >> a) & 1 == 1 { hi[a] } else { lo[a] }))
+                .collect()
+        };
+        let shape = Shape::composite(
+            "composite",
+            &[
+                cuboid([0.0, 0.0, 0.0], [2.0, 1.0, 1.0]),
+                cuboid([0.0, 0.0, 1.0], [1.0, 1.0, 2.0]),
+            ],
+        )
+        .unwrap();
+        // the centre of mass: (2 (1, ½, ½) + (½, ½, 3/2)) / 3
+        let mut p = Particle::sphere(0.0, 1.0, [2.5 / 3.0, 0.5, 2.5 / 3.0], Motion::Fixed);
+        p.radius = shape.bounding_radius(0.0);
+        p.orientation = shape.frame();
+        p.shape = shape;
+        p
+    }
+
+    #[test]
+    fn composite_volume_fraction_sees_through_its_glued_face() {
+        // reference: exact geometry of the L (`l_shape`), cells of edge 1/4
+        let p = l_shape();
+        assert!((p.volume() - 3.0).abs() < 1e-12, "{}", p.volume());
+        let h = 0.25;
+        // centred on the glued face: wholly inside the L (the depth in either part,
+        // 0, is not the distance to the outside)
+        assert_eq!(p.volume_fraction([0.5, 0.5, 1.0], h), 1.0);
+        // centred on A's top where B does not cover it: half inside
+        assert_eq!(p.volume_fraction([1.5, 0.5, 1.0], h), 0.5);
+        // on the concave edge x = 1, z = 1: three quarters inside
+        assert_eq!(p.volume_fraction([1.0, 0.5, 1.0], h), 0.75);
+        // across A's bottom: a quarter of the cell below it, outside; then a cell deep
+        // inside and one a half-width above A's top, by the distance alone
+        assert!((p.volume_fraction([1.5, 0.5, 0.0625], h) - 0.75).abs() < 1e-12);
+        assert_eq!(p.volume_fraction([1.5, 0.5, 0.5], h), 1.0);
+        assert_eq!(p.volume_fraction([1.5, 0.5, 1.5], h), 0.0);
     }
 
     #[test]

@@ -10,8 +10,10 @@
 //! grid of n divisions), n = max(⌈√(area)/(αh)⌉, ⌈longest edge/(2αh)⌉): one point
 //! per (αh)² of area, as on spheres. (The former n = ⌈longest edge/(αh)⌉ put 2.3–4
 //! times as many, spacing αh/2 on a cube, and the Uzawa iteration stalled on a
-//! cube at 6 cells per d_v.) Points that fall inside another part of a composite
-//! (a glued internal face) are dropped.
+//! cube at 6 cells per d_v.) On a composite (several convex parts glued where they
+//! touch) a point is kept only where the body's outside is on one side of it: a
+//! point of one part's face that another part covers (a glued face, inside the
+//! body whichever side one steps to) or that lies inside another part is dropped.
 
 use super::particle::Particle;
 use crate::math::{Real, Vec3};
@@ -58,8 +60,25 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
             .collect();
     }
     let tol = 1e-9 * p.bounding_radius();
+    // the probe distance across a composite's faces (1e-7 R: far above the
+    // distances' round-off, far below any cell)
+    let probe = 1e-7 * p.bounding_radius();
+    let composite = p.shape.parts().len() > 1;
     let mut out = Vec::new();
     for t in p.surface_triangles() {
+        let normal = {
+            let c = super::particle::cross(
+                super::particle::sub(t[1], t[0]),
+                super::particle::sub(t[2], t[0]),
+            );
+            let l = super::particle::norm(c).max(Real::MIN_POSITIVE);
+            c.map(|v| v / l)
+        };
+        let exposed = |x: Vec3| {
+            [probe, -probe].into_iter().any(|e| {
+                p.signed_distance(std::array::from_fn(|d| x[d] + e * normal[d])) > 0.5 * probe
+            })
+        };
         let edge = (0..3)
             .map(|k| super::particle::norm(super::particle::sub(t[(k + 1) % 3], t[k])))
             .fold(0.0, Real::max);
@@ -86,7 +105,7 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
                     let (u, v) = (a / n as Real, b / n as Real);
                     let w = 1.0 - u - v;
                     let x: Vec3 = std::array::from_fn(|d| w * t[0][d] + u * t[1][d] + v * t[2][d]);
-                    if p.signed_distance(x) > -tol {
+                    if p.signed_distance(x) > -tol && (!composite || exposed(x)) {
                         out.push(SurfacePoint { x, particle: index });
                     }
                 }
@@ -145,6 +164,46 @@ mod tests {
             }
         }
         assert!(faces.iter().all(|&n| n >= 100), "{faces:?}");
+    }
+
+    #[test]
+    fn composite_points_cover_its_outside_and_skip_the_glued_face() {
+        // reference: exact geometry of the L (`particle::tests::l_shape`): its
+        // outside is the boxes' faces less the glued square z = 1, 0 < x, y < 1
+        let p = crate::dlmfd::particle::tests::l_shape();
+        let spacing = 0.1;
+        let pts = surface_points(&p, 0, spacing);
+        let on_box = |x: Vec3, lo: Vec3, hi: Vec3| {
+            (0..3).all(|a| x[a] > lo[a] - 1e-12 && x[a] < hi[a] + 1e-12)
+                && (0..3).any(|a| (x[a] - lo[a]).abs() < 1e-12 || (x[a] - hi[a]).abs() < 1e-12)
+        };
+        // points on three faces of the outside: A's top beyond B (area 1), B's top
+        // (area 1) and A's bottom (area 2)
+        let mut faces = [0usize; 3];
+        for s in &pts {
+            let x = s.x;
+            assert!(
+                on_box(x, [0.0; 3], [2.0, 1.0, 1.0]) || on_box(x, [0.0, 0.0, 1.0], [1.0, 1.0, 2.0]),
+                "{x:?} is on neither box"
+            );
+            let glued = (x[2] - 1.0).abs() < 1e-12 && x[0] < 1.0 - 1e-12;
+            assert!(!glued, "{x:?} is on the glued face");
+            if (x[2] - 1.0).abs() < 1e-12 && x[0] > 1.0 {
+                faces[0] += 1;
+            }
+            if (x[2] - 2.0).abs() < 1e-12 {
+                faces[1] += 1;
+            }
+            if x[2].abs() < 1e-12 {
+                faces[2] += 1;
+            }
+        }
+        // at least one point per spacing² of each
+        let per = 1.0 / (spacing * spacing);
+        assert!(
+            faces[0] as Real >= per && faces[1] as Real >= per && faces[2] as Real >= 2.0 * per,
+            "{faces:?}"
+        );
     }
 }
 

@@ -82,6 +82,9 @@ pub fn particles(d: &DlmfdSpec, file: &str) -> Result<Vec<Particle>, CaseError> 
             ParticleShape::Polyhedron => {
                 Shape::convex("polyhedron", ps.vertices.as_ref().ok_or_else(missing)?)
             }
+            ParticleShape::Composite => {
+                Shape::composite("composite", ps.parts.as_ref().ok_or_else(missing)?)
+            }
             ParticleShape::Spheroid => {
                 let (a, b) = spheroid_axes(
                     ps.diameter.ok_or_else(missing)?,

@@ -91,6 +91,38 @@ fn check_prints_the_surface_refined_mesh() {
     assert_eq!(doc["mesh"]["finest_cell"].as_f64(), Some(0.125));
 }
 
+/// `octograin run --json` on the good case file `tests/cases/good/NAME.toml`, its
+/// output in a scratch folder (removed); the JSON summary.
+fn run_good_case(name: &str) -> serde_json::Value {
+    let out = std::env::temp_dir().join(format!("octograin_{name}_{}", std::process::id()));
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/cases/good/{name}.toml"));
+    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["run", "--json", "--no-progress", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .output()
+        .expect("the octograin binary runs");
+    let _ = std::fs::remove_dir_all(&out);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    serde_json::from_slice(&ran.stdout).unwrap()
+}
+
+/// The run adapted its mesh and every cell the multiplier points touched was at the
+/// surface level: the refined shell followed the moving particles.
+fn assert_surface_stayed_refined(doc: &serde_json::Value) {
+    assert!(
+        doc["adapts"].as_u64().unwrap() > 0 && doc["stencil_level_min"] == doc["surface_level"],
+        "the surface left the refined shell: {} adapts, coarsest stencil level {} of {}",
+        doc["adapts"],
+        doc["stencil_level_min"],
+        doc["surface_level"]
+    );
+}
+
 #[test]
 fn a_cube_on_a_prescribed_path_and_a_free_sphere_run_from_a_case_file() {
     // tests/cases/good/dlmfd_cube_and_sphere.toml: the imposed cube follows its
@@ -102,21 +134,7 @@ fn a_cube_on_a_prescribed_path_and_a_free_sphere_run_from_a_case_file() {
     // weight alone would take it in t = 0.2: reference exact, the bound
     // dz <= (1 - rho_f/rho_p) g t^2 / 2 = 0.01 of a body with no fluid resistance
     // (drag and added mass only slow it).
-    let out = std::env::temp_dir().join(format!("octograin_dlmfd_cube_{}", std::process::id()));
-    let case =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/good/dlmfd_cube_and_sphere.toml");
-    let ran = Command::new(env!("CARGO_BIN_EXE_octograin"))
-        .args(["run", "--json", "--no-progress", "--out"])
-        .arg(&out)
-        .arg(&case)
-        .output()
-        .expect("the octograin binary runs");
-    assert!(
-        ran.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ran.stderr)
-    );
-    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let doc = run_good_case("dlmfd_cube_and_sphere");
     let centre = |i: usize| -> Vec<f64> {
         doc["particles"][i]["centre"]
             .as_array()
@@ -153,13 +171,7 @@ fn a_cube_on_a_prescribed_path_and_a_free_sphere_run_from_a_case_file() {
             assert!((g - e).abs() < 1e-12, "cube {key} {got:?}, exact {exact:?}");
         }
     }
-    assert!(
-        doc["adapts"].as_u64().unwrap() > 0 && doc["stencil_level_min"] == doc["surface_level"],
-        "the surface left the refined shell: {} adapts, coarsest stencil level {} of {}",
-        doc["adapts"],
-        doc["stencil_level_min"],
-        doc["surface_level"]
-    );
+    assert_surface_stayed_refined(&doc);
     assert!(doc["particles"][0]["drag_coefficient"].is_null());
     let dz = 0.6 - centre(1)[2];
     assert!((t - 0.2).abs() < 1e-12);
@@ -175,7 +187,35 @@ fn a_cube_on_a_prescribed_path_and_a_free_sphere_run_from_a_case_file() {
                 .all(|x| x.as_f64().unwrap().is_finite()));
         }
     }
-    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_free_non_convex_composite_settles_from_a_case_file() {
+    // tests/cases/good/dlmfd_composite_settling.toml: an L glued from two boxes
+    // (rho_p = 2 rho_f, g = 1, from rest) falls, but by less than its buoyant weight
+    // alone would take it in t = 0.2: reference exact, the bound
+    // dz <= (1 - rho_f/rho_p) g t^2 / 2 = 0.01 of a body with no fluid resistance;
+    // its surface stays in cells of the surface level while it moves
+    let doc = run_good_case("dlmfd_composite_settling");
+    let p = &doc["particles"][0];
+    assert_eq!(p["shape"], "composite");
+    let t = doc["time"].as_f64().unwrap();
+    assert!((t - 0.2).abs() < 1e-12);
+    let dz = 1.2 - p["centre"][2].as_f64().unwrap();
+    let bound = 0.5 * (1.0 - 1.0 / 2.0) * 1.0 * t * t;
+    assert!(dz > 0.0 && dz <= bound, "fell {dz}, bound {bound}");
+    assert_surface_stayed_refined(&doc);
+    for key in ["force", "torque", "omega"] {
+        assert!(
+            p[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|x| x.as_f64().unwrap().is_finite()),
+            "{key}: {}",
+            p[key]
+        );
+    }
 }
 
 /// The parts of a setup a run depends on, as text (bit-exact: `{:?}` prints the
