@@ -3,7 +3,10 @@
 //! level drops by one every `grading` cells of the coarser level away from it
 //! (graded coarsening). These are the geometric targets `Flow::adapt` combines with
 //! its wavelet criterion (Popinet 2015 §3); re-evaluated at every adapt, so a moving
-//! particle carries its refined shell with it.
+//! particle carries its refined shell with it. A composite's glued faces are
+//! refined too: its distance inside is the depth in one part
+//! (`Particle::signed_distance`), which is small beside a glued face as beside
+//! the outside — more cells than needed there, never fewer at the surface.
 
 use super::particle::Particle;
 use super::DlmfdError;
