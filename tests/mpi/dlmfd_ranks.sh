@@ -78,4 +78,11 @@ echo "run $CASE straight (1 rank) vs resumed at step 2 on 2 ranks vs at step 4 o
 paste "$tmp/r1.txt" "$tmp/r3.txt" "$tmp/r4.txt"
 diff "$tmp/r1.txt" "$tmp/r3.txt" || { echo "FAIL: resumed on 2 ranks, the DLM/FD run differs"; exit 1; }
 diff "$tmp/r1.txt" "$tmp/r4.txt" || { echo "FAIL: resumed on 1 rank from 2 ranks, the DLM/FD run differs"; exit 1; }
+# The free non-convex L (tests/cases/good/dlmfd_composite_settling.toml: two boxes
+# glued, its glued face without multiplier points): the same checksum, centre,
+# force and point counts on 1 and 2 ranks (reference: exact, as above).
+"$BIN" run tests/cases/good/dlmfd_composite_settling.toml --json --no-progress --out "$tmp/l1" | runsum > "$tmp/l1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run tests/cases/good/dlmfd_composite_settling.toml --json --no-progress --out "$tmp/l2" | runsum > "$tmp/l2.txt"
+echo "run dlmfd_composite_settling.toml, 1 rank vs 2 ranks:"; paste "$tmp/l1.txt" "$tmp/l2.txt"
+diff "$tmp/l1.txt" "$tmp/l2.txt" || { echo "FAIL: the composite run differs between 1 and 2 ranks"; exit 1; }
 echo "dlmfd_ranks: ok"
