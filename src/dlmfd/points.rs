@@ -115,6 +115,32 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
     out
 }
 
+/// The multiplier points leaf `k` carries, its weight in the partition beyond the
+/// flow's work (`Partition::by_work`; p4est's "1 + particles"): one interior point
+/// when its centre is inside a particle, and the boundary points of a cell the
+/// surface cuts, (h/(αh))² = 1/α² of them (the surface area in the cell over the
+/// point spacing squared). An estimate from the geometry alone, so the same before
+/// and after an adapt.
+pub fn points_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
+    let x = domain.cell_centre(k);
+    let h = domain.cell_size(k.level());
+    let mut w = 0.0;
+    for p in particles {
+        let r = super::particle::norm(super::particle::sub(x, p.centre));
+        if r - p.bounding_radius() > h {
+            continue;
+        }
+        let d = p.signed_distance(x);
+        if d < 0.0 {
+            w += 1.0;
+        }
+        if d.abs() < 0.5 * 3f64.sqrt() * h {
+            w += 1.0 / (alpha * alpha);
+        }
+    }
+    w
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,30 +231,4 @@ mod tests {
             "{faces:?}"
         );
     }
-}
-
-/// The multiplier points leaf `k` carries, its weight in the partition beyond the
-/// flow's work (`Partition::by_work`; p4est's "1 + particles"): one interior point
-/// when its centre is inside a particle, and the boundary points of a cell the
-/// surface cuts, (h/(αh))² = 1/α² of them (the surface area in the cell over the
-/// point spacing squared). An estimate from the geometry alone, so the same before
-/// and after an adapt.
-pub fn points_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
-    let x = domain.cell_centre(k);
-    let h = domain.cell_size(k.level());
-    let mut w = 0.0;
-    for p in particles {
-        let r = super::particle::norm(super::particle::sub(x, p.centre));
-        if r - p.bounding_radius() > h {
-            continue;
-        }
-        let d = p.signed_distance(x);
-        if d < 0.0 {
-            w += 1.0;
-        }
-        if d.abs() < 0.5 * 3f64.sqrt() * h {
-            w += 1.0 / (alpha * alpha);
-        }
-    }
-    w
 }
