@@ -33,6 +33,8 @@ pub struct DlmfdSpec {
     pub retract: Real,
     /// Impose the constraint inside the viscous solve too.
     pub viscous_stage: bool,
+    /// Hold the MAC faces inside a particle at its rigid velocity.
+    pub rigid_faces: bool,
     /// Gravity on free particles (their buoyant weight) (m/s²).
     pub gravity: Vec3,
     /// A velocity the flow will reach (m/s): dt ≤ cfl h / velocity_scale at the
@@ -52,6 +54,7 @@ impl Default for DlmfdSpec {
             alpha: p.alpha,
             retract: p.retract,
             viscous_stage: p.viscous_stage,
+            rigid_faces: p.rigid_faces,
             gravity: p.gravity,
             velocity_scale: 0.0,
             uzawa: UzawaSpec::default(),

@@ -143,7 +143,7 @@ fn validate(
     };
     if !cases.iter().any(|(n, _)| *n == name) && !octograin::dlmfd::validate::is_case(&name) {
         return Err(BadInput(format!(
-            "unknown validation case '{name}': allowed {} (a sphere-reRE-N or sphere-reRE-wide-N name may end in -wakeM, the wake at M cells per diameter)",
+            "unknown validation case '{name}': allowed {} (a sphere-reRE-N or sphere-reRE-wide-N name may end in -wakeM, the wake at M cells per diameter; a sphere-re name may end in -faces, the MAC faces inside the sphere held rigid)",
             cases.iter().map(|c| c.0).collect::<Vec<_>>().join(", ")
         ))
         .into());

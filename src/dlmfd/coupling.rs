@@ -56,6 +56,10 @@ pub struct DlmfdParams {
     /// accelerate_viscous`), so that the implicit viscous step does not diffuse
     /// it away: the forcing after it then only corrects what remains
     pub viscous_stage: bool,
+    /// the forcing stage also holds the MAC faces whose centre lies inside a
+    /// particle at its rigid velocity (the projection then sees the body on
+    /// every face it covers, not only through the face mean of the cell forcing)
+    pub rigid_faces: bool,
     pub uzawa: UzawaParams,
     /// gravity acting on free particles (their buoyant weight, m/s²)
     pub gravity: Vec3,
@@ -74,6 +78,7 @@ impl Default for DlmfdParams {
             exact_cells: true,
             retract: 0.3,
             viscous_stage: true,
+            rigid_faces: false,
             uzawa: UzawaParams::default(),
             gravity: [0.0; 3],
             contact: WallContact::default(),
@@ -793,6 +798,50 @@ impl Hooks for Forcing<'_> {
 }
 
 impl Forcing<'_> {
+    /// `DlmfdParams::rigid_faces`: every interior face whose centre x_k lies inside
+    /// a particle gets the acceleration that brings it to the rigid velocity W(x_k)
+    /// at the end of the step, were the pressure to stay pⁿ:
+    ///
+    ///   u_k = ū_k + Δt (a + af_k − ∂pⁿ/∂n) = W_a(x_k),  ū_k the face value of u**
+    ///
+    /// (the projection then changes u_k only by −Δt ∂(pⁿ⁺¹ − pⁿ)/∂n, which vanishes
+    /// in steady flow). The cells keep their exact forcing (`ac` is taken against the
+    /// faces' cell average after this) and the force stays the multipliers' sum; what
+    /// changes is the MAC field the projection and the advection see: the body
+    /// is held on every face it covers, where the face mean of the cell forcing
+    /// leaves the faces of the cells cut by the surface half forced.
+    fn hold_faces(
+        &self,
+        mesh: &FlowMesh,
+        dt: Real,
+        u: &[Vec<Real>; 3],
+        gp: &[Real],
+        parts: &[Particle],
+        af: &mut [Real],
+    ) {
+        use rayon::prelude::*;
+        let body = self.body;
+        af.par_iter_mut().enumerate().for_each(|(k, a_k)| {
+            let face = &mesh.faces[k];
+            let (lo, hi, a) = (face.lo as usize, face.hi as usize, face.axis as usize);
+            // the face's centre: that of the finer cell's side
+            let x = if mesh.h(hi) < mesh.h(lo) {
+                mesh.side_centre(hi, 2 * a)
+            } else {
+                mesh.side_centre(lo, 2 * a + 1)
+            };
+            let inside = parts.iter().find(|q| {
+                let r = sub(x, q.centre);
+                let b = q.bounding_radius();
+                r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < b * b && q.signed_distance(x) < 0.0
+            });
+            if let Some(q) = inside {
+                let w = q.rigid_velocity(x)[a];
+                *a_k = (w - mesh.value_at(k, &u[a])) / dt - body[a] + gp[k];
+            }
+        });
+    }
+
     /// The sweeps on the cell velocity `u`; returns the total cell forcing.
     /// `viscous`: the stage inside the viscous solve (its own warm starts).
     #[allow(clippy::too_many_arguments)]
@@ -967,6 +1016,9 @@ impl Forcing<'_> {
                         });
                 }
             }
+        }
+        if self.params.rigid_faces && !viscous {
+            self.hold_faces(mesh, dt, u, &gp, &parts, af);
         }
         if exact {
             let ca = mesh.centred(af, &zero_b);

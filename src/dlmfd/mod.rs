@@ -48,6 +48,17 @@
 //! both 8 and 16 cells/D in the wide box, −0.6 % at 8 cells/D with Δt cut to
 //! 0.1 h²/ν, and −0.45 % at the CFL step with the viscous stage.
 //!
+//! Optionally (`DlmfdParams::rigid_faces`, `dlmfd.rigid_faces`, off by default)
+//! the forcing stage also sets every MAC face whose centre lies inside a particle
+//! to the rigid velocity there (`Forcing::hold_faces`). The cells are forced as in
+//! the default and the force is still the multipliers' sum; what changes is the
+//! face field the projection and the advection see: the face mean of the cell forcing half forces
+//! the faces of the cells cut by the surface, and fluid crosses the body through
+//! them. On the fixed sphere at Re 100, 16 cells/D, it lowers C_D by about one
+//! point (wide box +3.4 % → +2.5 %, the Gerris deck's box +6.8 % → +5.8 %; the
+//! figures are in the issue notes). The validations take it only with a `-faces`
+//! name, so the studies' records stay those of the default they were run with.
+//!
 //! Tried and not kept: the ghost-cell form (`DlmfdParams::ghost`: only inner
 //! cells forced) over-forces (C_D +92 % at Re 20, 8 cells/D): with points 2h
 //! apart the minimum-norm ghost values are not a local extrapolation. Cells taking

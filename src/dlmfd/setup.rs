@@ -221,6 +221,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
         rho_f: d.fluid_density,
         retract: d.retract,
         viscous_stage: d.viscous_stage,
+        rigid_faces: d.rigid_faces,
         gravity: d.gravity,
         uzawa: super::UzawaParams {
             tolerance: d.uzawa.tolerance,

@@ -267,9 +267,15 @@ impl SphereRun {
             self.average,
             self.kick
         );
-        match self.wake_cells_per_d {
+        let d = match self.wake_cells_per_d {
             0 => d,
             m => format!("{d}, wake {m} cells/D"),
+        };
+        // absent when off, so the records of runs before the option still match
+        if self.setup.params.rigid_faces {
+            format!("{d}, rigid faces")
+        } else {
+            d
         }
     }
 

@@ -11,7 +11,10 @@
 //! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
 //! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
 //! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box;
-//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`).
+//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`), and
+//! `-faces` at the end of any sphere name holds the MAC faces inside the sphere
+//! at its rigid velocity (`DlmfdParams::rigid_faces`; off in the other names, so
+//! their records stay those of the runs made before the option).
 //!
 //! Every validation starts from its case file in `cases/` (`dlmfd_sphere_reRE`,
 //! `dlmfd_ten_cate_eN`, `dlmfd_cubic_array`, built in), changed only in its
@@ -224,6 +227,10 @@ fn extrapolated(
 /// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
 pub fn is_case(name: &str) -> bool {
     let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
+    let name = match name.strip_suffix("-faces") {
+        Some(b) if b.starts_with("sphere-re") => b,
+        _ => name,
+    };
     let base = match name.rsplit_once("-wake") {
         Some((b, m)) if number(m) => b,
         _ => name,
@@ -280,10 +287,16 @@ pub fn run(
         DlmfdError::Param {
         what: "validation case",
         value: Real::NAN,
-        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter)",
+        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter); any of these may end in -faces (the MAC faces inside the sphere held rigid)",
     }
     };
-    let rest = name.strip_prefix("sphere-re").ok_or_else(bad)?;
+    // `-faces` at the end: the MAC faces inside the sphere held rigid
+    // (`DlmfdParams::rigid_faces`), its runs' files and records their own
+    let (base, faces) = match name.strip_suffix("-faces") {
+        Some(b) => (b, true),
+        None => (name, false),
+    };
+    let rest = base.strip_prefix("sphere-re").ok_or_else(bad)?;
     // the study runs in the wide box (Clift is unbounded flow), `-N` in the Gerris
     // deck's box (the side-by-side), `-wide-N` one resolution of the study
     // and `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`)
@@ -335,7 +348,14 @@ pub fn run(
     let file_of = |n: u32| {
         stem(match single {
             Some(_) => name.to_string(),
-            None => one_resolution_name(name, wide, n, wake_of(n)),
+            None => {
+                let one = one_resolution_name(base, wide, n, wake_of(n));
+                if faces {
+                    format!("{one}-faces")
+                } else {
+                    one
+                }
+            }
         })
     };
     let mut figures = Vec::new();
@@ -351,6 +371,7 @@ pub fn run(
         if wake_of(n) > 0 {
             case.cap_wake(wake_of(n))?;
         }
+        case.setup.params.rigid_faces = faces;
         if quick {
             case.t_end = 6.0;
             case.t_min = 3.0;

@@ -85,4 +85,14 @@ diff "$tmp/r1.txt" "$tmp/r4.txt" || { echo "FAIL: resumed on 1 rank from 2 ranks
 mpirun --bind-to none --oversubscribe -n 2 "$BIN" run tests/cases/good/dlmfd_composite_settling.toml --json --no-progress --out "$tmp/l2" | runsum > "$tmp/l2.txt"
 echo "run dlmfd_composite_settling.toml, 1 rank vs 2 ranks:"; paste "$tmp/l1.txt" "$tmp/l2.txt"
 diff "$tmp/l1.txt" "$tmp/l2.txt" || { echo "FAIL: the composite run differs between 1 and 2 ranks"; exit 1; }
+# The same L with the MAC faces inside held rigid (dlmfd.rigid_faces = true,
+# `Forcing::hold_faces`: each face from its own values and the ghosts'), 1 vs 2
+# ranks (reference: exact, as above); and the option must change the run.
+sed 's/^\[dlmfd\]$/[dlmfd]\nrigid_faces = true/' tests/cases/good/dlmfd_composite_settling.toml > "$tmp/lf.toml"
+grep -q "^rigid_faces = true$" "$tmp/lf.toml" || { echo "FAIL: no [dlmfd] table to set rigid_faces in"; exit 1; }
+"$BIN" run "$tmp/lf.toml" --json --no-progress --out "$tmp/f1" | runsum > "$tmp/f1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run "$tmp/lf.toml" --json --no-progress --out "$tmp/f2" | runsum > "$tmp/f2.txt"
+echo "run dlmfd_composite_settling.toml with rigid_faces, 1 rank vs 2 ranks:"; paste "$tmp/f1.txt" "$tmp/f2.txt"
+diff "$tmp/f1.txt" "$tmp/f2.txt" || { echo "FAIL: the composite run with rigid_faces differs between 1 and 2 ranks"; exit 1; }
+if diff -q "$tmp/l1.txt" "$tmp/f1.txt" > /dev/null; then echo "FAIL: rigid_faces did not change the run"; exit 1; fi
 echo "dlmfd_ranks: ok"

@@ -2,7 +2,9 @@
 //! step the velocity interpolated at every boundary point equals U + ω × r to the
 //! Uzawa tolerance and every interior cell is exactly rigid (reference: the
 //! constraint itself, exact); the spreading is the exact transpose of the
-//! interpolation; bad particles are refused before the run.
+//! interpolation; with `rigid_faces` every MAC face inside the particle ends the
+//! step at its rigid velocity but for the projection's pressure increment, exactly;
+//! bad particles are refused before the run.
 
 use octograin::dlmfd::stencil::Constraint;
 use octograin::dlmfd::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle};
@@ -147,6 +149,59 @@ fn moving_spheroid_and_cube_are_rigid_after_the_step() {
     rigid_after_three_steps(p.clone());
     p.shape = octograin::shape::Shape::cube(0.25).unwrap();
     rigid_after_three_steps(p);
+}
+
+/// The largest |u_k − W_a(x_k) + Δt ∂(pⁿ⁺¹ − pⁿ)/∂n| over the MAC faces whose centre
+/// is inside `p`, after three steps with `rigid_faces` as given, and their number.
+fn face_rigidity_defect(rigid_faces: bool) -> (f64, usize) {
+    let comm = Comm::Serial;
+    let mut p = Particle::sphere(0.25, 2.0, [0.5, 0.5, 0.5], Motion::Imposed);
+    p.velocity = [0.2, -0.1, 0.05];
+    p.omega = [0.0, 1.5, -2.0];
+    let mut flow = small_flow(&comm, &p);
+    let params = DlmfdParams {
+        rigid_faces,
+        ..DlmfdParams::default()
+    };
+    let mut dl = Dlmfd::new(&comm, &flow, vec![p.clone()], params).unwrap();
+    let (mut at, mut p_old, mut t_old) = (p.clone(), flow.p.clone(), flow.t);
+    for _ in 0..3 {
+        at = dl.particles[0].clone();
+        p_old = flow.p.clone();
+        t_old = flow.t;
+        dl.step(&comm, &mut flow).unwrap();
+    }
+    let dt = flow.t - t_old;
+    let m = &flow.mesh;
+    let dp: Vec<f64> = flow.p.iter().zip(&p_old).map(|(a, b)| a - b).collect();
+    let gdp = m.face_gradient(&dp);
+    let (mut worst, mut inside) = (0.0f64, 0);
+    for (k, f) in m.faces.iter().enumerate() {
+        let (lo, hi, a) = (f.lo as usize, f.hi as usize, f.axis as usize);
+        let x = if m.h(hi) < m.h(lo) {
+            m.side_centre(hi, 2 * a)
+        } else {
+            m.side_centre(lo, 2 * a + 1)
+        };
+        if at.signed_distance(x) < 0.0 {
+            inside += 1;
+            let w = at.rigid_velocity(x)[a];
+            worst = worst.max((flow.uf[k] - w + dt * gdp[k]).abs());
+        }
+    }
+    (worst, inside)
+}
+
+#[test]
+fn rigid_faces_hold_the_mac_faces_inside_the_particle() {
+    // reference: the rigid motion W = U + ω × r itself (seed eq. 4), exact: with
+    // `rigid_faces` the step leaves each face inside at W but for the projection's
+    // −Δt ∂(pⁿ⁺¹ − pⁿ)/∂n, to round-off; without it the faces miss W by far more
+    let (held, n) = face_rigidity_defect(true);
+    assert!(n > 100, "{n} faces inside");
+    assert!(held < 1e-12, "rigid_faces: largest defect {held:e}");
+    let (free, _) = face_rigidity_defect(false);
+    assert!(free > 1e-3, "without rigid_faces: largest defect {free:e}");
 }
 
 #[test]
