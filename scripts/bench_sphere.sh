@@ -14,6 +14,8 @@
 #                                      # sphere 8 d from the inlet and the sides; Gerris LEVEL
 #                                      # 8 and 9 for 16 and 32 cells/D): how much of each code's
 #                                      # distance from Clift's unbounded 1.087 is the deck's box
+#   FACES=1 scripts/bench_sphere.sh    # ours with the MAC faces inside the sphere held rigid
+#                                      # (`validate sphere-re100-16-faces`, dlmfd.rigid_faces)
 #
 # The wide deck is the peer deck with two changes only, written into the work folder:
 # boxes of side 16 (PhysicalParams L = 16, Refine 4: the far field keeps h = 1 d) and
@@ -122,8 +124,9 @@ PY
   elif [ "$n" -ne 16 ] && [ "$n" -ne 32 ]; then
     name="sphere-re100"
   fi
-  if [ "$name" = "sphere-re100" ]; then
-    o=$(RAYON_NUM_THREADS=1 taskset -c 0 "$BIN" validate sphere-re100 --quick --json || true)
+  [ "${FACES:-0}" = 1 ] && name="$name-faces"
+  if [ "${name%-faces}" = "sphere-re100" ]; then
+    o=$(RAYON_NUM_THREADS=1 taskset -c 0 "$BIN" validate "$name" --quick --json || true)
   else
     o=$(RAYON_NUM_THREADS=1 taskset -c 0 "$BIN" validate "$name" --json || true)
   fi
