@@ -809,7 +809,9 @@ impl Forcing<'_> {
     /// faces' cell average after this) and the force stays the multipliers' sum; what
     /// changes is the MAC field the projection and the advection see: the body
     /// is held on every face it covers, where the face mean of the cell forcing
-    /// leaves the faces of the cells cut by the surface half forced.
+    /// leaves the faces of the cells cut by the surface half forced. As for the
+    /// interior points (`stencil.rs`), a particle is looked for where it is, not at
+    /// its periodic images.
     fn hold_faces(
         &self,
         mesh: &FlowMesh,
