@@ -56,7 +56,8 @@
 //! the faces of the cells cut by the surface, and fluid crosses the body through
 //! them. On the fixed sphere at Re 100, 16 cells/D, it lowers C_D by about one
 //! point (wide box +3.4 % → +2.5 %, the Gerris deck's box +6.8 % → +5.8 %; the
-//! figures are in the issue notes). The validations take it only with a `-faces`
+//! figures are in the issue notes); at Re 300 and 32 cells/D it leaves St where it
+//! was and raises the mean C_D by 0.7 %. The validations take it only with a `-faces`
 //! name, so the studies' records stay those of the default they were run with.
 //!
 //! Tried and not kept: the ghost-cell form (`DlmfdParams::ghost`: only inner
