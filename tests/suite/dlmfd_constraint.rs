@@ -38,12 +38,18 @@ fn small_flow(comm: &Comm, p: &Particle) -> Flow {
     Flow::new(comm, tree, part, bc, params, |_| [1.0, 0.0, 0.0]).unwrap()
 }
 
-#[test]
-fn moving_particle_is_rigid_after_the_step() {
-    let comm = Comm::Serial;
+/// An imposed sphere that translates and turns: U and ω along every axis.
+fn moving_sphere() -> Particle {
     let mut p = Particle::sphere(0.25, 2.0, [0.5, 0.5, 0.5], Motion::Imposed);
     p.velocity = [0.2, -0.1, 0.05];
     p.omega = [0.0, 1.5, -2.0];
+    p
+}
+
+#[test]
+fn moving_particle_is_rigid_after_the_step() {
+    let comm = Comm::Serial;
+    let p = moving_sphere();
     let mut flow = small_flow(&comm, &p);
     // the post-projection stage makes the end-of-step velocity exactly rigid (the
     // forcing stage alone leaves the projection's Δt C∇(pⁿ⁺¹ − pⁿ) on it)
@@ -155,9 +161,7 @@ fn moving_spheroid_and_cube_are_rigid_after_the_step() {
 /// is inside `p`, after three steps with `rigid_faces` as given, and their number.
 fn face_rigidity_defect(rigid_faces: bool) -> (f64, usize) {
     let comm = Comm::Serial;
-    let mut p = Particle::sphere(0.25, 2.0, [0.5, 0.5, 0.5], Motion::Imposed);
-    p.velocity = [0.2, -0.1, 0.05];
-    p.omega = [0.0, 1.5, -2.0];
+    let p = moving_sphere();
     let mut flow = small_flow(&comm, &p);
     let params = DlmfdParams {
         rigid_faces,
