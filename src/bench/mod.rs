@@ -13,6 +13,10 @@ use crate::parallel::Comm;
 
 /// Run benchmark `name`; `quick` runs the small variant.
 pub fn run(comm: &Comm, name: &str, quick: bool, json: bool) -> Result<(), Error> {
+    crate::parallel::pool::on_this_thread(0, || run_here(comm, name, quick, json))
+}
+
+fn run_here(comm: &Comm, name: &str, quick: bool, json: bool) -> Result<(), Error> {
     match name {
         "poisson" => run_poisson(comm, quick, json),
         "navier-stokes" => run_navier_stokes(comm, quick, json),

@@ -88,7 +88,7 @@ pub struct ContactCost {
 }
 
 pub fn run(comm: &Comm, quick: bool, json: bool) -> Result<(), DemError> {
-    super::pool::on_this_thread(|| run_here(comm, quick, json))
+    crate::parallel::pool::on_this_thread(0, || run_here(comm, quick, json))
 }
 
 fn run_here(comm: &Comm, quick: bool, json: bool) -> Result<(), DemError> {

@@ -28,7 +28,6 @@ pub mod law;
 pub mod nonsphere;
 pub mod output;
 pub mod particles;
-pub mod pool;
 pub mod step;
 pub mod validate;
 pub mod walls;

@@ -37,12 +37,12 @@ impl Dem {
         self.run(comm, 1);
     }
 
-    /// `n` steps, with this thread as worker 0 of the pool (`pool.rs`). Collective.
+    /// `n` steps, with this thread as worker 0 of the pool (`parallel/pool.rs`). Collective.
     pub fn run(&mut self, comm: &Comm, n: u64) {
         if n == 0 {
             return;
         }
-        super::pool::on_this_thread(|| {
+        crate::parallel::pool::on_this_thread(0, || {
             for k in 0..n {
                 self.step_open(comm, k > 0);
             }

@@ -258,6 +258,16 @@ pub fn run(
     out: Option<&Path>,
     ck: Option<&Checkpointing>,
 ) -> Result<Report, DlmfdError> {
+    crate::parallel::pool::on_this_thread(0, || run_here(comm, name, quick, out, ck))
+}
+
+fn run_here(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    out: Option<&Path>,
+    ck: Option<&Checkpointing>,
+) -> Result<Report, DlmfdError> {
     if let Some(c) = ck {
         c.check()?;
     }

@@ -137,6 +137,10 @@ pub const CASES: &[(&str, &str)] = &[
 ];
 
 pub fn run(comm: &Comm, name: &str, quick: bool) -> Result<Report, crate::Error> {
+    crate::parallel::pool::on_this_thread(0, || run_here(comm, name, quick))
+}
+
+fn run_here(comm: &Comm, name: &str, quick: bool) -> Result<Report, crate::Error> {
     let figures = match name {
         "taylor-green" => taylor_green(comm, quick)?,
         "poiseuille" => channel(comm, false, quick)?,

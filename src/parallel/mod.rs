@@ -14,6 +14,7 @@ pub mod comm;
 pub mod ghost;
 pub mod migrate;
 pub mod partition;
+pub mod pool;
 pub mod reduce;
 
 pub use comm::Comm;

@@ -207,18 +207,16 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
         .dem
         .as_ref()
         .ok_or_else(|| Error::UnknownCase("the case has no [dem] table".into()))?;
-    super::set_threads(case.parallel.threads);
-    this_thread_pool(case.parallel.threads);
     let out_dir = super::output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mut stages = Stages::default();
-    let mut dem = crate::dem::pool::on_this_thread(|| {
+    let mut dem = crate::parallel::pool::on_this_thread(case.parallel.threads, || {
         stages.time("setup", || match &opts.restart {
             Some(file) => super::dem_checkpoint::restore(comm, case, file),
             None => build(comm, case),
         })
     })?;
-    crate::dem::pool::on_this_thread(|| {
+    crate::parallel::pool::on_this_thread(case.parallel.threads, || {
         // An integer number of equal steps to end_time.
         let n_end = (spec.end_time / dem.dt).ceil().max(1.0);
         dem.dt = spec.end_time / n_end;
@@ -322,21 +320,6 @@ pub fn run_dem(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DemSummary
             wall_s: t_start.elapsed().as_secs_f64(),
         })
     })
-}
-
-/// With `parallel.threads` = n > 0, make this thread worker 0 of a pool of n threads
-/// before `dem::pool::on_this_thread` would build one of the default size.
-fn this_thread_pool(threads: u32) {
-    if threads > 0 && rayon::current_thread_index().is_none() {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads as usize)
-            .use_current_thread()
-            .build()
-        {
-            // As `on_this_thread`: the registration outlives the pool handle.
-            std::mem::forget(pool);
-        }
-    }
 }
 
 fn snapshot(comm: &Comm, dem: &Dem, series: &mut Series) -> Result<(), Error> {

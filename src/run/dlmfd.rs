@@ -329,6 +329,12 @@ impl Tables {
 
 /// Run the DLM/FD case `case` (it has `[flow]` and `[dlmfd]`); see the module doc.
 pub fn run_dlmfd(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DlmfdSummary, Error> {
+    crate::parallel::pool::on_this_thread(case.parallel.threads, || {
+        run_dlmfd_here(comm, case, opts)
+    })
+}
+
+fn run_dlmfd_here(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<DlmfdSummary, Error> {
     let t_start = std::time::Instant::now();
     let f = case
         .flow

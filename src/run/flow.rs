@@ -210,6 +210,10 @@ pub(super) fn write_monitor(
 
 /// Run the flow case `case` (it has `[flow]`); see the module doc.
 pub fn run_flow(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<FlowSummary, Error> {
+    crate::parallel::pool::on_this_thread(case.parallel.threads, || run_flow_here(comm, case, opts))
+}
+
+fn run_flow_here(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<FlowSummary, Error> {
     let t_start = std::time::Instant::now();
     let f = case
         .flow

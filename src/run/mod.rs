@@ -177,19 +177,13 @@ impl State {
     }
 }
 
-fn set_threads(n: u32) {
-    if n > 0 {
-        // the global pool can be built once; a second run in the same process keeps it
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n as usize)
-            .build_global();
-    }
-}
-
 /// Run a case to its last step; see the module doc for the stages.
 pub fn run_case(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<RunSummary, Error> {
+    crate::parallel::pool::on_this_thread(case.parallel.threads, || run_case_here(comm, case, opts))
+}
+
+fn run_case_here(comm: &Comm, case: &Case, opts: &RunOptions) -> Result<RunSummary, Error> {
     let t_start = std::time::Instant::now();
-    set_threads(case.parallel.threads);
     let out_dir = output_dir(comm, case, opts)?;
     let name = case.output.name.clone();
     let mf = Manufactured::new(case);

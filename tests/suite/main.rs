@@ -35,3 +35,4 @@ mod io_vtkhdf;
 mod multigrid;
 mod octree_props;
 mod run_restart;
+mod run_threads;

@@ -134,7 +134,7 @@ pub const CASES: &[(&str, &str)] = &[
 /// Run case `name`; `quick` runs a smaller variant where one exists; with `out`,
 /// cases that end in a packing write it there as `NAME.vtkhdf`.
 pub fn run(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DemError> {
-    super::pool::on_this_thread(|| run_here(comm, name, quick, out))
+    crate::parallel::pool::on_this_thread(0, || run_here(comm, name, quick, out))
 }
 
 fn run_here(comm: &Comm, name: &str, quick: bool, out: Option<&Path>) -> Result<Report, DemError> {
