@@ -37,6 +37,7 @@
 //! flow run's), or when its particles, domain or format are not the case's.
 
 use super::coupling::{Dlmfd, ForceRecord};
+use super::nearby::Nearby;
 use super::points::points_weight;
 use super::setup::Setup;
 use super::{DlmfdError, Particle};
@@ -250,10 +251,9 @@ pub fn load(comm: &Comm, path: &Path, setup: &Setup) -> Result<Resumed, DlmfdErr
     }
     let params = setup.params.clone();
     let alpha = params.alpha;
+    let near = Nearby::new(&particles);
     let flow = Flow::load_from(comm, &ck, path, setup.bc, setup.flow.clone(), |t| {
-        Partition::by_work(t, comm.size(), |i| {
-            points_weight(d, &particles, alpha, t.key(i))
-        })
+        Partition::by_work(t, comm.size(), |i| points_weight(d, &near, alpha, t.key(i)))
     })?;
     let constraint = params.constraint(comm, &flow, &particles)?;
     let np = constraint.n_points();

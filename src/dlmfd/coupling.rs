@@ -15,7 +15,8 @@
 //! with an error when that path crosses a bounded side or another particle. The sums over the interior points use the exact reduction, those
 //! over the boundary points are the same on every rank: F is rank-invariant.
 
-use super::motion::{advance_free, fluid_moments, WallContact};
+use super::motion::{advance_free, fluid_moments_all, WallContact};
+use super::nearby::Nearby;
 use super::particle::{cross, sub, Motion, Particle};
 use super::stencil::Constraint;
 use super::uzawa::{solve_boundary, UzawaParams, UzawaStats};
@@ -235,10 +236,7 @@ impl Dlmfd {
         let constraint = params.constraint(comm, flow, &particles)?;
         let np = constraint.n_points();
         let sweeps = params.sweeps;
-        let moments = particles
-            .iter()
-            .map(|p| fluid_moments(comm, flow, p))
-            .collect();
+        let moments = fluid_moments_all(comm, flow, &particles);
         let anchors = particles
             .iter()
             .map(|p| (p.centre, p.orientation))
@@ -293,11 +291,12 @@ impl Dlmfd {
     ) -> Result<(), DlmfdError> {
         let domain = flow.tree.domain().clone();
         let (ps, alpha) = (&self.particles, self.params.alpha);
+        let near = Nearby::new(ps);
         flow.adapt_weighted(
             comm,
             adapt,
-            |k| refine.target(&domain, ps, k),
-            |k| super::points::points_weight(&domain, ps, alpha, k),
+            |k| refine.target(&domain, &near, k),
+            |k| super::points::points_weight(&domain, &near, alpha, k),
         )?;
         self.anchors = ps.iter().map(|p| (p.centre, p.orientation)).collect();
         self.refresh(comm, flow)
@@ -823,6 +822,7 @@ impl Forcing<'_> {
     ) {
         use rayon::prelude::*;
         let body = self.body;
+        let near = Nearby::new(parts);
         af.par_iter_mut().enumerate().for_each(|(k, a_k)| {
             let face = &mesh.faces[k];
             let (lo, hi, a) = (face.lo as usize, face.hi as usize, face.axis as usize);
@@ -832,12 +832,12 @@ impl Forcing<'_> {
             } else {
                 mesh.side_centre(lo, 2 * a + 1)
             };
-            let inside = parts.iter().find(|q| {
+            let inside = near.first(x, |q| {
                 let r = sub(x, q.centre);
                 let b = q.bounding_radius();
                 r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < b * b && q.signed_distance(x) < 0.0
             });
-            if let Some(q) = inside {
+            if let Some(q) = inside.map(|i| &parts[i]) {
                 let w = q.rigid_velocity(x)[a];
                 *a_k = (w - mesh.value_at(k, &u[a])) / dt - body[a] + gp[k];
             }

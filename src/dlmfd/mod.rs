@@ -69,7 +69,9 @@
 //! The exterior-only (PeliGRIFF, Wachs 2011) interpolation is not implemented.
 //!
 //! Files, one concern each: `particle` (the rigid body), `points` (boundary points),
-//! `stencil` (the operator B and its transpose), `uzawa` (the constraint solve),
+//! `stencil` (the operator B and its transpose), `nearby` (which particles a cell
+//! or face can be in or near: a bounding-volume hierarchy over their spheres),
+//! `uzawa` (the constraint solve),
 //! `refine` (surface-following levels), `coupling` (the step and the forces),
 //! `motion` (Newton–Euler of free particles, wall contacts), `trajectory` (the
 //! prescribed motion of imposed particles), `checkpoint` (the coupling's state
@@ -86,6 +88,7 @@ pub mod coupling;
 pub mod cubic;
 pub mod error;
 pub mod motion;
+pub mod nearby;
 pub mod oscillating;
 pub mod particle;
 pub mod points;

@@ -39,6 +39,7 @@
 //! within the fluid step with the hydrodynamic force held fixed (seed §2.3). A
 //! polyhedron's contact acts at every vertex within the range (`wall_force`).
 
+use super::nearby::Nearby;
 use super::particle::{cross, sub, Motion, Particle};
 use super::DlmfdError;
 use crate::dem::particles::{rotate, rotate_inv, turn};
@@ -96,40 +97,52 @@ impl WallContact {
 
 /// ∫_P u dV and ∫_P (x − X) × u dV over the cells (volume fraction φ).
 pub fn fluid_moments(comm: &Comm, flow: &Flow, p: &Particle) -> (Vec3, Vec3) {
+    fluid_moments_all(comm, flow, std::slice::from_ref(p))[0]
+}
+
+/// `fluid_moments` of each of `parts`, from one pass over the cells that asks
+/// each cell only of the particles near it (`nearby.rs`). Collective.
+pub fn fluid_moments_all(comm: &Comm, flow: &Flow, parts: &[Particle]) -> Vec<(Vec3, Vec3)> {
     let mesh = &flow.mesh;
-    let reach = p.bounding_radius();
-    let n = mesh.n_own();
-    let frac = |l: usize| -> Real {
+    let index = Nearby::new(parts);
+    // per particle, the cells it covers and their φ V
+    let mut near: Vec<Vec<(usize, Real)>> = vec![Vec::new(); parts.len()];
+    for l in 0..mesh.n_own() {
         let x = mesh.centre(l);
         let h = mesh.h(l);
-        let r = sub(x, p.centre);
-        let far = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt() - reach;
-        if far > h {
-            return 0.0;
-        }
-        p.volume_fraction(x, h)
-    };
-    let near: Vec<(usize, Real)> = (0..n)
-        .filter_map(|l| {
-            let f = frac(l);
-            (f > 0.0).then_some((l, f * mesh.volume(l)))
+        index.each(x, h, |j, p| {
+            let r = sub(x, p.centre);
+            let far = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt() - p.bounding_radius();
+            if far > h {
+                return;
+            }
+            let f = p.volume_fraction(x, h);
+            if f > 0.0 {
+                near[j].push((l, f * mesh.volume(l)));
+            }
+        });
+    }
+    parts
+        .iter()
+        .zip(&near)
+        .map(|(p, near)| {
+            let m = near.len();
+            let lin: Vec3 = std::array::from_fn(|c| {
+                reduce::sum_by(comm, m, |e| {
+                    let (l, w) = near[e];
+                    w * flow.u[c][l]
+                })
+            });
+            let ang: Vec3 = std::array::from_fn(|c| {
+                reduce::sum_by(comm, m, |e| {
+                    let (l, w) = near[e];
+                    let u = [flow.u[0][l], flow.u[1][l], flow.u[2][l]];
+                    w * cross(sub(mesh.centre(l), p.centre), u)[c]
+                })
+            });
+            (lin, ang)
         })
-        .collect();
-    let m = near.len();
-    let lin: Vec3 = std::array::from_fn(|c| {
-        reduce::sum_by(comm, m, |e| {
-            let (l, w) = near[e];
-            w * flow.u[c][l]
-        })
-    });
-    let ang: Vec3 = std::array::from_fn(|c| {
-        reduce::sum_by(comm, m, |e| {
-            let (l, w) = near[e];
-            let u = [flow.u[0][l], flow.u[1][l], flow.u[2][l]];
-            w * cross(sub(mesh.centre(l), p.centre), u)[c]
-        })
-    });
-    (lin, ang)
+        .collect()
 }
 
 /// The planes a particle can touch: (a point, the inward normal) of each wall.
@@ -245,22 +258,33 @@ pub fn advance_free(
     h_surface: Real,
 ) -> Vec<(Vec3, Vec3)> {
     let walls = contact_walls(flow);
+    let free: Vec<usize> = (0..particles.len())
+        .filter(|&i| particles[i].motion == Motion::Free)
+        .collect();
+    // ∫ u over each free particle at the end of the step, at its position then
+    // (predicted: X + Δt U, q turned by Δt ω): the integral follows the body
+    let ahead: Vec<Particle> = free
+        .iter()
+        .map(|&i| {
+            let p = &particles[i];
+            let mut ahead = p.clone();
+            for a in 0..3 {
+                ahead.centre[a] += dt * p.velocity[a];
+            }
+            if !p.shape.is_sphere() {
+                ahead.orientation = turn(p.orientation, p.omega.map(|w| dt * w));
+            }
+            ahead
+        })
+        .collect();
+    let mut at_ahead = fluid_moments_all(comm, flow, &ahead).into_iter();
     let mut next = Vec::with_capacity(particles.len());
     for (i, p) in particles.iter_mut().enumerate() {
         if p.motion != Motion::Free {
             next.push(before[i]);
             continue;
         }
-        // ∫ u over the particle at the end of the step, at its position then
-        // (predicted: X + Δt U, q turned by Δt ω): the integral follows the body
-        let mut ahead = p.clone();
-        for a in 0..3 {
-            ahead.centre[a] += dt * p.velocity[a];
-        }
-        if !p.shape.is_sphere() {
-            ahead.orientation = turn(p.orientation, p.omega.map(|w| dt * w));
-        }
-        let (lin1, ang1) = fluid_moments(comm, flow, &ahead);
+        let (lin1, ang1) = at_ahead.next().expect("one per free particle");
         let (lin0, ang0) = before[i];
         let m = p.mass();
         let buoyant = (p.density - rho_f) * p.volume();
@@ -318,10 +342,9 @@ pub fn advance_free(
         next.push((lin1, ang1));
     }
     // the moments at the new positions, for the next step
-    for (i, p) in particles.iter().enumerate() {
-        if p.motion == Motion::Free {
-            next[i] = fluid_moments(comm, flow, p);
-        }
+    let moved: Vec<Particle> = free.iter().map(|&i| particles[i].clone()).collect();
+    for (&i, m) in free.iter().zip(fluid_moments_all(comm, flow, &moved)) {
+        next[i] = m;
     }
     next
 }

@@ -15,6 +15,7 @@
 //! point of one part's face that another part covers (a glued face, inside the
 //! body whichever side one steps to) or that lies inside another part is dropped.
 
+use super::nearby::Nearby;
 use super::particle::Particle;
 use crate::math::{Real, Vec3};
 use crate::octree::{Domain, Key};
@@ -121,14 +122,14 @@ pub fn surface_points(p: &Particle, index: usize, spacing: Real) -> Vec<SurfaceP
 /// surface cuts, (h/(αh))² = 1/α² of them (the surface area in the cell over the
 /// point spacing squared). An estimate from the geometry alone, so the same before
 /// and after an adapt.
-pub fn points_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Key) -> Real {
+pub fn points_weight(domain: &Domain, near: &Nearby, alpha: Real, k: Key) -> Real {
     let x = domain.cell_centre(k);
     let h = domain.cell_size(k.level());
     let mut w = 0.0;
-    for p in particles {
+    near.each(x, h, |_, p| {
         let r = super::particle::norm(super::particle::sub(x, p.centre));
         if r - p.bounding_radius() > h {
-            continue;
+            return;
         }
         let d = p.signed_distance(x);
         if d < 0.0 {
@@ -137,7 +138,7 @@ pub fn points_weight(domain: &Domain, particles: &[Particle], alpha: Real, k: Ke
         if d.abs() < 0.5 * 3f64.sqrt() * h {
             w += 1.0 / (alpha * alpha);
         }
-    }
+    });
     w
 }
 

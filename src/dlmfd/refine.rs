@@ -8,6 +8,7 @@
 //! (`Particle::signed_distance`), which is small beside a glued face as beside
 //! the outside — more cells than needed there, never fewer at the surface.
 
+use super::nearby::Nearby;
 use super::particle::Particle;
 use super::DlmfdError;
 use crate::math::Real;
@@ -58,14 +59,29 @@ impl SurfaceRefine {
         })
     }
 
+    /// The largest distance from a cell's nearest point to a surface at which
+    /// `target` still asks for more than the minimum level.
+    fn reach_max(&self, domain: &Domain) -> Real {
+        let mut h = domain.cell_size(self.max_level);
+        let mut reach = self.shell * h;
+        for _ in self.min_level + 1..self.max_level {
+            h *= 2.0;
+            reach += self.grading * h;
+        }
+        reach
+    }
+
     /// The level demanded of cell `k` by the nearest particle surface (None: no
-    /// demand above the minimum level).
-    pub fn target(&self, domain: &Domain, particles: &[Particle], k: Key) -> Option<u8> {
+    /// demand above the minimum level). Only the particles `near` finds within
+    /// `reach_max` of the cell are asked: a farther one demands nothing, and is
+    /// farther than any that does.
+    pub fn target(&self, domain: &Domain, near: &Nearby, k: Key) -> Option<u8> {
         let c = domain.cell_centre(k);
         let hk = domain.cell_size(k.level());
         let hmax = domain.cell_size(self.max_level);
         let mut dist = Real::INFINITY;
-        for p in particles {
+        let cut = self.reach_max(domain) + 0.5 * 3f64.sqrt() * hk;
+        near.each(c, cut, |_, p| {
             let r = super::particle::norm(super::particle::sub(c, p.centre));
             // cheap bound first: far from the bounding sphere, the centre distance
             let far = r - p.bounding_radius();
@@ -75,7 +91,7 @@ impl SurfaceRefine {
                 p.signed_distance(c).abs()
             };
             dist = dist.min(d);
-        }
+        });
         // distance from the cell's nearest point to the surface
         let r = (dist - 0.5 * 3f64.sqrt() * hk).max(0.0);
         let w0 = self.shell * hmax;
@@ -93,9 +109,9 @@ impl SurfaceRefine {
     /// The starting tree: `min_level` everywhere, refined to the targets.
     pub fn initial_tree(&self, domain: &Domain, particles: &[Particle]) -> Tree {
         let mut t = Tree::uniform(domain.clone(), self.min_level);
+        let near = Nearby::new(particles);
         t.refine_where(self.max_level, |k| {
-            self.target(domain, particles, k)
-                .is_some_and(|l| k.level() < l)
+            self.target(domain, &near, k).is_some_and(|l| k.level() < l)
         });
         t
     }

@@ -20,6 +20,7 @@
 //! √((ρ_p/ρ_f − 1) g d)).
 
 use super::coupling::check_particles;
+use super::nearby::Nearby;
 use super::points::points_weight;
 use super::{Dlmfd, DlmfdError, DlmfdParams, Motion, Particle, SurfaceRefine, Trajectory};
 use crate::case::{Case, CaseError, DlmfdSpec, FlowSpec, MotionSpec, ParticleShape};
@@ -312,8 +313,9 @@ impl Setup {
     pub fn start(&self, comm: &Comm) -> Result<(Flow, Dlmfd), DlmfdError> {
         let tree = self.refine.initial_tree(&self.domain, &self.particles);
         let alpha = self.params.alpha;
+        let near = Nearby::new(&self.particles);
         let part = Partition::by_work(&tree, comm.size(), |i| {
-            points_weight(&self.domain, &self.particles, alpha, tree.key(i))
+            points_weight(&self.domain, &near, alpha, tree.key(i))
         });
         let initial = flow_setup::initial(&self.fluid, &self.domain);
         let flow = Flow::new(comm, tree, part, self.bc, self.flow.clone(), initial)?;

@@ -16,6 +16,7 @@
 //! cells they touch and everything computed on G are the same on every rank; only
 //! the owned cells of G are written.
 
+use super::nearby::Nearby;
 use super::particle::Particle;
 use super::points::{surface_points, SurfacePoint};
 use super::DlmfdError;
@@ -195,17 +196,18 @@ impl Constraint {
             .map(|&g| (g >= lo && g < hi).then(|| g - lo))
             .collect();
         // interior points: owned cells inside a particle, outside every stencil
+        let near = Nearby::new(particles);
         for i in 0..flow.mesh.n_own() {
             if pos.contains_key(&(lo + i)) {
                 continue;
             }
             let x = flow.mesh.centre(i);
-            for (pi, p) in particles.iter().enumerate() {
+            let inside = |p: &Particle| {
                 let r = super::particle::norm(super::particle::sub(x, p.centre));
-                if r < p.bounding_radius() && p.signed_distance(x) < 0.0 {
-                    out.interior.push((i, pi));
-                    break;
-                }
+                r < p.bounding_radius() && p.signed_distance(x) < 0.0
+            };
+            if let Some(pi) = near.first(x, inside) {
+                out.interior.push((i, pi));
             }
         }
         out.cells = cells;
