@@ -105,8 +105,8 @@ mod tests {
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         (0..n)
             .map(|i| {
-                let d = rng.gen_range(0.05..0.15);
-                let c = [rng.gen(), rng.gen(), rng.gen()];
+                let d = rng.random_range(0.05..0.15);
+                let c = [rng.random(), rng.random(), rng.random()];
                 let mut p = Particle::sphere(d, 2.0, c, Motion::Free);
                 if i % 3 == 0 {
                     p.shape = Shape::cube(d).unwrap();
@@ -131,12 +131,12 @@ mod tests {
             for k in 0..4000 {
                 // every other point close to a particle, so that insides are tested
                 let x: Vec3 = if k % 2 == 0 {
-                    [rng.gen(), rng.gen(), rng.gen()]
+                    [rng.random(), rng.random(), rng.random()]
                 } else {
-                    let c = parts[rng.gen_range(0..n)].centre;
-                    std::array::from_fn(|a| c[a] + rng.gen_range(-0.08..0.08))
+                    let c = parts[rng.random_range(0..n)].centre;
+                    std::array::from_fn(|a| c[a] + rng.random_range(-0.08..0.08))
                 };
-                let reach = rng.gen_range(0.0..0.1);
+                let reach = rng.random_range(0.0..0.1);
                 let mut out = Vec::new();
                 near.each(x, reach, |i, _| out.push(i));
                 assert!(

@@ -95,4 +95,12 @@ mpirun --bind-to none --oversubscribe -n 2 "$BIN" run "$tmp/lf.toml" --json --no
 echo "run dlmfd_composite_settling.toml with rigid_faces, 1 rank vs 2 ranks:"; paste "$tmp/f1.txt" "$tmp/f2.txt"
 diff "$tmp/f1.txt" "$tmp/f2.txt" || { echo "FAIL: the composite run with rigid_faces differs between 1 and 2 ranks"; exit 1; }
 if diff -q "$tmp/l1.txt" "$tmp/f1.txt" > /dev/null; then echo "FAIL: rigid_faces did not change the run"; exit 1; fi
+# 24 free particles, more than dlmfd::nearby's LINEAR_MAX, with rigid faces
+# (tests/cases/good/dlmfd_24_particles.toml): the interior points, the held faces,
+# the refinement, the weights and the fluid moments found through the index, the
+# same bits on 1 and 2 ranks (reference: exact, as above).
+"$BIN" run tests/cases/good/dlmfd_24_particles.toml --json --no-progress --out "$tmp/m1" | runsum > "$tmp/m1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run tests/cases/good/dlmfd_24_particles.toml --json --no-progress --out "$tmp/m2" | runsum > "$tmp/m2.txt"
+echo "run dlmfd_24_particles.toml, 1 rank vs 2 ranks:"; paste "$tmp/m1.txt" "$tmp/m2.txt" | head -4
+diff "$tmp/m1.txt" "$tmp/m2.txt" || { echo "FAIL: the 24-particle run differs between 1 and 2 ranks"; exit 1; }
 echo "dlmfd_ranks: ok"
