@@ -75,7 +75,7 @@ pub fn load(path: &Path, describe: &str) -> Result<Option<SphereResult>, DlmfdEr
     let Some((found, r)) = read(path)? else {
         return Ok(None);
     };
-    if found != describe {
+    if !super::session::same_run(&found, describe) {
         return Err(bad(
             path,
             format!(

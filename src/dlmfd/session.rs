@@ -53,6 +53,22 @@ impl Checkpointing {
     }
 }
 
+/// Whether two run descriptions (`describe`) name the same run. A run started
+/// from another resolution's checkpoint ends in ", from PATH"; only PATH's file
+/// name counts (it names the Re, the box and the resolution), so a checkpoint
+/// folder is the same run set wherever it sits: given relative or absolute, or
+/// in another clone of the repository (the committed records name the folder
+/// they were made in).
+pub fn same_run(a: &str, b: &str) -> bool {
+    fn identity(d: &str) -> (&str, &str) {
+        match d.rsplit_once(", from ") {
+            Some((head, path)) => (head, path.rsplit(['/', '\\']).next().unwrap_or(path)),
+            None => (d, ""),
+        }
+    }
+    identity(a) == identity(b)
+}
+
 /// One run's checkpoint schedule.
 pub struct Session {
     plan: Option<Checkpointing>,
@@ -136,7 +152,7 @@ impl Session {
             );
         }
         let found = r.driver["run"].as_str().unwrap_or("(none)");
-        if found != self.describe {
+        if !same_run(found, &self.describe) {
             return Err(DlmfdError::Restart {
                 file: self.path.clone(),
                 why: format!(
@@ -250,4 +266,27 @@ impl Session {
 /// Whether this rank prints progress (`OCTOGRAIN_PROGRESS`, the root only).
 fn progress(comm: &Comm) -> bool {
     comm.is_root() && std::env::var_os("OCTOGRAIN_PROGRESS").is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_run;
+
+    /// Reference (exact): the identity `same_run` documents — the description
+    /// up to ", from ", and the file name after it.
+    #[test]
+    fn a_run_is_the_same_wherever_its_folder_sits() {
+        let run = "fixed sphere Re 300 in the Wide box, 16 cells/D, adjust 10";
+        let abs = format!("{run}, from /work/main/runs/ckpt/sphere-re300-wide-8.dlmfd.ckpt.h5");
+        let rel = format!("{run}, from runs/ckpt/sphere-re300-wide-8.dlmfd.ckpt.h5");
+        let clone = format!("{run}, from /tmp/ci/runs/ckpt/sphere-re300-wide-8.dlmfd.ckpt.h5");
+        assert!(same_run(&abs, &rel) && same_run(&abs, &clone));
+        assert!(same_run(run, run));
+        // another starting resolution, another run, or no start at all: not the same
+        let other = format!("{run}, from runs/ckpt/sphere-re300-wide-16.dlmfd.ckpt.h5");
+        assert!(!same_run(&abs, &other));
+        assert!(!same_run(&abs, run));
+        let re500 = abs.replace("Re 300", "Re 500");
+        assert!(!same_run(&abs, &re500));
+    }
 }
