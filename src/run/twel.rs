@@ -195,7 +195,8 @@ pub fn restore(comm: &Comm, case: &Case, file: &Path) -> Result<(Flow, Dem, Meso
     let n = flow.n_own();
     if flow.step > 0 {
         let v = Voidage::new(comm, &flow.mesh, &eps[lo..lo + n], None)
-            .map_err(|e| bad(e.to_string()))?;
+            .map_err(|e| bad(e.to_string()))?
+            .superficial_inlets(&flow.mesh, &flow.bc);
         flow.voidage = Some(v);
     }
     let mut meso = Meso::new(meso_params(case)?)?;

@@ -3,6 +3,9 @@
 //! - a stream through a porous plug, ε(x) = 1 − ½ e^{−((x − ½)/0.1)²}, between an
 //!   inlet and an outflow: continuity ∇·(εu) = 0 makes the flux ε_f u_f through
 //!   every x-face the inlet's, U (reference: exact, 1-D mass conservation);
+//! - a bed of ε = ½ right against the inlet: the inlet's velocity is the
+//!   superficial one, so the flux ε_f u_f through every x-face is U (reference:
+//!   exact, 1-D mass conservation) and the interstitial velocity 2U;
 //! - a voidage outside (0, 1] is refused with the cell named.
 
 use octograin::flow::{Boundaries, Flow, FlowParams, NoHooks, Wall};
@@ -112,6 +115,51 @@ fn the_flux_through_a_porous_plug_is_the_inlets() {
         "u {} vs U/ε {expect}",
         flow.u[0][mid]
     );
+}
+
+#[test]
+fn an_inlet_against_a_bed_blows_in_the_superficial_velocity() {
+    let c = Comm::Serial;
+    let d = Domain::new([4, 1, 1], [0.0; 3], 0.25, [false, true, true]).unwrap();
+    let t = Tree::uniform(d.clone(), 3);
+    let part = Partition::uniform(&t, 1);
+    let u_in = 1.0;
+    let mut bc = Boundaries::walls(&d);
+    bc.sides[0] = Wall::Inlet {
+        velocity: [u_in, 0.0, 0.0],
+    };
+    bc.sides[1] = Wall::Outflow;
+    let params = FlowParams {
+        nu: 0.01,
+        tolerance: 1e-10,
+        ..FlowParams::default()
+    };
+    let mut flow = Flow::new(&c, t, part, bc, params, |_| [2.0 * u_in, 0.0, 0.0]).unwrap();
+    let n = flow.n_own();
+    flow.set_voidage(&c, &vec![0.5; n]).unwrap();
+    for _ in 0..10 {
+        flow.advance(&c, &mut NoHooks).unwrap();
+    }
+    let v = flow.voidage.as_ref().unwrap();
+    let worst = flow
+        .mesh
+        .faces
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.axis == 0)
+        .map(|(k, _)| (v.face[k] * flow.uf[k] - u_in).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-7 * u_in, "ε_f u_f deviates from U by {worst:e}");
+    // the cells' velocity is the interstitial U/ε away from the sides
+    let mid = (0..n)
+        .min_by(|&a, &b| {
+            let da = (flow.mesh.centre(a)[0] - 0.5).abs();
+            let db = (flow.mesh.centre(b)[0] - 0.5).abs();
+            da.total_cmp(&db)
+        })
+        .unwrap();
+    let u = flow.u[0][mid];
+    assert!((u - 2.0 * u_in).abs() < 0.1 * u_in, "u {u} vs U/ε = 2");
 }
 
 #[test]

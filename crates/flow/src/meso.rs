@@ -19,7 +19,8 @@ impl Flow {
     /// the previous one, or this one the first time, is the start). Rebuilds the
     /// pressure hierarchy with β = ε.
     pub fn set_voidage(&mut self, comm: &Comm, eps_own: &[Real]) -> Result<(), FlowError> {
-        let voidage = Voidage::new(comm, &self.mesh, eps_own, self.voidage.as_ref())?;
+        let voidage = Voidage::new(comm, &self.mesh, eps_own, self.voidage.as_ref())?
+            .superficial_inlets(&self.mesh, &self.bc);
         self.set_voidage_pressure(comm, &voidage.eps);
         let first = self.voidage.is_none();
         self.voidage = Some(voidage);

@@ -19,12 +19,16 @@
 //!
 //! Face values are those of the multigrid's stencil, ε_f = harmonic mean of the
 //! two cells (the boundary face takes its cell's), so that ε = 1 gives the plain
-//! solver bit for bit. After an adapt the voidage is dropped (the tree changed);
+//! solver bit for bit. An inlet face takes ε_f = 1 (`superficial_inlets`): the
+//! velocity an inlet prescribes is the superficial one, the flux ε_f u_f through
+//! it u_in whatever the grains next to it (a distributor under a bed: the flux
+//! in is the set u_in A, and the interstitial velocity above it u_in/ε). After an adapt the voidage is dropped (the tree changed);
 //! the coupling sets it again on the new cells.
 //!
 //! This file holds the field ε (cells, faces, the step's start) and the mass
 //! defect ∇·(ε_f u_f) + (εⁿ⁺¹ − εⁿ)/Δt; `meso` sets it on a flow.
 
+use super::boundary::{Boundaries, Wall};
 use super::operators::FlowMesh;
 use math::{Real, Vec3};
 use multigrid::stencil::harmonic;
@@ -93,6 +97,19 @@ impl Voidage {
             face,
             bface,
         })
+    }
+
+    /// ε_f = 1 on the faces of the inlet sides of `bc` (see the module text).
+    pub fn superficial_inlets(mut self, mesh: &FlowMesh, bc: &Boundaries) -> Voidage {
+        for (e, b) in self.bface.iter_mut().zip(&mesh.bfaces) {
+            if matches!(
+                bc.sides[b.face as usize],
+                Wall::Inlet { .. } | Wall::ParabolicInlet { .. }
+            ) {
+                *e = 1.0;
+            }
+        }
+        self
     }
 
     /// The mass defect of face velocities `uf`, `ubf` over `dt` on owned cells:
