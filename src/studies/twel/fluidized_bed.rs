@@ -1,0 +1,256 @@
+//! `octograin validate meso-bed`: the fluidized bed of Esteghamatian, Rahmani
+//! & Wachs 2017 in the meso model, with three kernels/drags.
+//!
+//! The case (`cases/twel_fluidized_bed.toml`, docs/validation.md §8): 2000
+//! monodisperse spheres (d = 1 mm, ρ_p/ρ_f = 10) in a 10 × 10 × 35 d box,
+//! periodic laterally, the fluid blown in uniformly through the floor (an
+//! inlet, whose velocity is the superficial one) at Re_in = ρ_f u_in d/μ = 6,
+//! u_in/u_mf = 3 with u_mf Wen & Yu's (1966) (ν chosen so that Re_mf = 2).
+//! Three variants, the same grains:
+//!
+//! - `BC`: the bounding cube on cells of 1.25 d;
+//! - `GK`: the Gaussian kernel, σ = 1.5 d, on the same cells;
+//! - `GK + stochastic`: the Gaussian kernel with the Ornstein–Uhlenbeck drag
+//!   fluctuation of the case's `[twel.stochastic]` table (Esteghamatian et al.
+//!   2017, §3): a placeholder table until it is calibrated from micro (DLM/FD)
+//!   runs, stated as such in the case.
+//!
+//! Measured over the window t ≥ `SETTLED` (the bed fluidized and expanded,
+//! `bed`): the time means of Δp against the buoyant weight per area W (a
+//! fluidized bed carries it, −Δp A = M_p (ρ_p − ρ_f) g/ρ_p; gate 1 %), the
+//! bed height H = 2 (z̄ − z_floor) and mean ε (reported against the
+//! Richardson & Zaki estimate of §8, ε ≈ 0.47, H ≈ 20 d), the granular
+//! temperatures θ_x, θ_z, the ε profile, the wall time, particle-steps/s (DEM)
+//! and cell-steps/s (fluid). `--out DIR`: PNGs of θ_x(t), θ_z(t) of the three
+//! variants on one plot, ε(z) and Δp(t)/W. `--quick`: `GK + stochastic` to
+//! t = 0.5 s, the Δp gate over t ≥ 0.4 s.
+
+use super::bed::{self, Grains, Layers};
+use crate::studies::report::{Figure, Report};
+use math::Real;
+use parallel::Comm;
+use std::path::Path;
+use std::time::Instant;
+
+const FILE: &str = "cases/twel_fluidized_bed.toml";
+const TEXT: &str = include_str!("../../../cases/twel_fluidized_bed.toml");
+/// the floor the grains stand on (the domain's z− side, m) and d
+const Z_FLOOR: Real = 0.0;
+const D: Real = 1e-3;
+/// the full run's end and the start of its averaging window (s)
+const T_END: Real = 2.0;
+const SETTLED: Real = 0.5;
+const SOURCE_W: &str = "buoyant weight per area, docs/validation.md §8 (Kunii & Levenspiel 1991)";
+const SOURCE_RZ: &str = "Richardson & Zaki estimate, docs/validation.md §8 (reported)";
+
+/// What one variant measured: time series and window means.
+pub struct Variant {
+    pub label: &'static str,
+    /// (t, Δp/W, θ_x, θ_z, H/d)
+    pub series: Vec<[Real; 5]>,
+    pub dp: Real,
+    pub weight: Real,
+    pub height: Real,
+    pub eps_bed: Real,
+    pub theta_x: Real,
+    pub theta_z: Real,
+    pub u_in: Real,
+    pub nu: Real,
+    /// (z/d above the floor, ε̄) of the cell layers, window mean
+    pub profile: Vec<(Real, Real)>,
+    pub cells: usize,
+    pub grains: u64,
+    pub steps: u64,
+    pub sub_steps: u64,
+    pub max_volume_defect: Real,
+    pub wall_s: Real,
+}
+
+/// `text` with `from` replaced by `to` (which must be there once).
+fn edited(text: &str, from: &str, to: &str) -> Result<String, crate::Error> {
+    if text.matches(from).count() != 1 {
+        return Err(crate::Error::UnknownCase(format!(
+            "{FILE}: expected one '{from}' to change"
+        )));
+    }
+    Ok(text.replacen(from, to, 1))
+}
+
+/// The case text of a variant: the file as it is (GK + stochastic), without
+/// its stochastic table (GK), or that with the bounding cube (BC).
+fn case_text(label: &str) -> Result<String, crate::Error> {
+    let start = TEXT.find("[twel.stochastic]").ok_or_else(|| {
+        crate::Error::UnknownCase(format!("{FILE}: expected a [twel.stochastic] table"))
+    })?;
+    let end = TEXT[start..]
+        .find("\n\n")
+        .map_or(TEXT.len(), |e| start + e + 2);
+    let plain = format!("{}{}", &TEXT[..start], &TEXT[end..]);
+    match label {
+        "GK + stochastic" => Ok(TEXT.to_string()),
+        "GK" => Ok(plain),
+        _ => edited(
+            &plain,
+            "kernel = \"gaussian\"\nkernel_width = 1.5\n",
+            "kernel = \"bounding_cube\"\n",
+        ),
+    }
+}
+
+/// One variant run to `t_end`, averaged over t ≥ `t_avg`.
+pub fn run(
+    comm: &Comm,
+    label: &'static str,
+    t_end: Real,
+    t_avg: Real,
+) -> Result<Variant, crate::Error> {
+    let start = Instant::now();
+    let mut case = crate::setup::parse(&case_text(label)?, FILE)?;
+    if let Some(f) = case.flow.as_mut() {
+        f.end_time = t_end;
+    }
+    let rho_f = case.twel.as_ref().map_or(1000.0, |t| t.fluid_density);
+    let (mut flow, mut dem, mut meso) = crate::run::twel::build(comm, &case)?;
+    let layers = Layers::of(&flow);
+    let area = bed::area(&flow);
+    let u_in = bed::inlet_velocity(&flow);
+    let weight = Grains::of(comm, &dem, rho_f, area).weight_per_area;
+    let mut series = Vec::new();
+    let mut sums = [0.0; 6];
+    let mut profile = vec![0.0; layers.n];
+    let mut max_volume_defect: Real = 0.0;
+    while flow.t < t_end * (1.0 - 1e-12) {
+        let st = meso.step(comm, &mut flow, &mut dem)?;
+        max_volume_defect = max_volume_defect.max(st.volume_defect());
+        let dp = bed::pressure_drop(comm, &flow, &layers, rho_f);
+        let g = Grains::of(comm, &dem, rho_f, area);
+        let (h, e) = g.bed(Z_FLOOR, area);
+        series.push([flow.t, dp / weight, g.theta_x, g.theta_z, h / D]);
+        if flow.t >= t_avg * (1.0 - 1e-12) {
+            let eps = layers.means(comm, &bed::eps(&flow));
+            for (s, v) in sums.iter_mut().zip([1.0, dp, h, e, g.theta_x, g.theta_z]) {
+                *s += v;
+            }
+            for (p, e) in profile.iter_mut().zip(&eps) {
+                *p += e;
+            }
+        }
+    }
+    let n = sums[0].max(1.0);
+    let profile = profile
+        .iter()
+        .enumerate()
+        .map(|(k, p)| ((layers.z(k) - Z_FLOOR) / D, p / n))
+        .collect();
+    Ok(Variant {
+        label,
+        series,
+        dp: sums[1] / n,
+        weight,
+        height: sums[2] / n,
+        eps_bed: sums[3] / n,
+        theta_x: sums[4] / n,
+        theta_z: sums[5] / n,
+        u_in,
+        nu: case.flow.as_ref().map_or(Real::NAN, |f| f.nu),
+        profile,
+        cells: flow.tree.len(),
+        grains: dem.global_count(comm),
+        steps: flow.step,
+        sub_steps: meso.sub_steps,
+        max_volume_defect,
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The figures of one variant.
+fn figures(name: &str, v: &Variant, gate: Real) -> Vec<Figure> {
+    let tag = format!("{name} {}", v.label);
+    let (c, s, w) = (v.cells, v.steps, v.wall_s);
+    let reported = |metric: &str, value: Real, reference: Real, source: &str| {
+        Figure::against(
+            tag.clone(),
+            metric,
+            value,
+            reference,
+            Real::INFINITY,
+            source,
+            c,
+            s,
+            w,
+        )
+    };
+    let mut f = vec![
+        Figure::against(
+            tag.clone(),
+            "dp (Pa) vs buoyant weight per area",
+            v.dp,
+            v.weight,
+            gate,
+            SOURCE_W,
+            c,
+            s,
+            w,
+        ),
+        reported("bed height H (d)", v.height / D, 20.0, SOURCE_RZ),
+        reported("bed mean eps", v.eps_bed, 0.47, SOURCE_RZ),
+        reported("theta_x (m2/s2)", v.theta_x, 0.0, "reported"),
+        reported("theta_z (m2/s2)", v.theta_z, 0.0, "reported"),
+        reported(
+            "Re_in",
+            v.u_in * D / v.nu,
+            6.0,
+            "Esteghamatian et al. 2017 (docs/validation.md §8)",
+        ),
+        reported(
+            "max |sum eps V + sum V_p - V|/V",
+            v.max_volume_defect,
+            0.0,
+            "the kernel's identity (reported)",
+        ),
+        reported(
+            "particle-steps/s",
+            v.grains as Real * v.sub_steps as Real / w,
+            0.0,
+            "reported",
+        ),
+        reported("cell-steps/s", c as Real * s as Real / w, 0.0, "reported"),
+    ];
+    for z in [2.5, 5.0, 10.0, 15.0, 20.0, 25.0] {
+        if let Some(p) = v
+            .profile
+            .iter()
+            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+        {
+            f.push(reported(
+                &format!("eps at z = {:.3} d above the floor", p.0),
+                p.1,
+                0.0,
+                "the eps profile (reported)",
+            ));
+        }
+    }
+    f
+}
+
+pub fn validate(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    out: Option<&Path>,
+) -> Result<Report, crate::Error> {
+    let (labels, t_end, t_avg): (&[&'static str], Real, Real) = if quick {
+        (&["GK + stochastic"], 0.5, 0.4)
+    } else {
+        (&["BC", "GK", "GK + stochastic"], T_END, SETTLED)
+    };
+    let mut done = Vec::new();
+    for &l in labels {
+        done.push(run(comm, l, t_end, t_avg)?);
+    }
+    let figures = done.iter().flat_map(|v| figures(name, v, 0.01)).collect();
+    if let (Some(dir), true) = (out, comm.is_root()) {
+        super::bed_plots::write(dir, name, &done, t_avg)?;
+    }
+    Ok(Report::of(name, figures))
+}
