@@ -8,7 +8,8 @@
 //! u_in/u_mf = 3 with u_mf Wen & Yu's (1966) (ν chosen so that Re_mf = 2).
 //! Three variants, the same grains:
 //!
-//! - `BC`: the bounding cube on cells of 1.25 d;
+//! - `BC`: the bounding cube on cells of 1.25 d, Δt = 0.5 ms (the file's 1 ms
+//!   blows up with it);
 //! - `GK`: the Gaussian kernel, σ = 1.5 d, on the same cells;
 //! - `GK + stochastic`: the Gaussian kernel with the Ornstein–Uhlenbeck drag
 //!   fluctuation of the case's `[twel.stochastic]` table (Esteghamatian et al.
@@ -79,9 +80,9 @@ fn edited(text: &str, from: &str, to: &str) -> Result<String, crate::Error> {
 /// The case text of a variant: the file as it is (GK + stochastic), without
 /// its stochastic table (GK), or that with the bounding cube (BC).
 fn case_text(label: &str) -> Result<String, crate::Error> {
-    let start = TEXT.find("[twel.stochastic]").ok_or_else(|| {
+    let start = TEXT.find("\n[twel.stochastic]\n").ok_or_else(|| {
         crate::Error::UnknownCase(format!("{FILE}: expected a [twel.stochastic] table"))
-    })?;
+    })? + 1;
     let end = TEXT[start..]
         .find("\n\n")
         .map_or(TEXT.len(), |e| start + e + 2);
@@ -89,23 +90,41 @@ fn case_text(label: &str) -> Result<String, crate::Error> {
     match label {
         "GK + stochastic" => Ok(TEXT.to_string()),
         "GK" => Ok(plain),
+        // the cube's ε falls lower and jumps as grains cross the faces: at the
+        // file's 1 ms the explicit drag let the fluid blow up (t = 0.25 s)
         _ => edited(
-            &plain,
-            "kernel = \"gaussian\"\nkernel_width = 1.5\n",
-            "kernel = \"bounding_cube\"\n",
+            &edited(
+                &plain,
+                "kernel = \"gaussian\"\nkernel_width = 1.5\n",
+                "kernel = \"bounding_cube\"\n",
+            )?,
+            "fixed_dt = 1e-3",
+            "fixed_dt = 5e-4",
         ),
     }
 }
 
-/// One variant run to `t_end`, averaged over t ≥ `t_avg`.
+/// One variant of the case file run to `t_end`, averaged over t ≥ `t_avg`.
 pub fn run(
     comm: &Comm,
     label: &'static str,
     t_end: Real,
     t_avg: Real,
 ) -> Result<Variant, crate::Error> {
+    run_text(comm, &case_text(label)?, label, t_end, t_avg)
+}
+
+/// The bed of the case `text` (a meso case of grains on the domain's floor,
+/// blown through from a z− inlet) run to `t_end`, averaged over t ≥ `t_avg`.
+pub fn run_text(
+    comm: &Comm,
+    text: &str,
+    label: &'static str,
+    t_end: Real,
+    t_avg: Real,
+) -> Result<Variant, crate::Error> {
     let start = Instant::now();
-    let mut case = crate::setup::parse(&case_text(label)?, FILE)?;
+    let mut case = crate::setup::parse(text, FILE)?;
     if let Some(f) = case.flow.as_mut() {
         f.end_time = t_end;
     }

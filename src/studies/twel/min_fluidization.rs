@@ -22,7 +22,8 @@
 //! squares to Δp = a U + b U² (Ergun's form; b = 0 if there is one, or if the
 //! fit's b < 0), solved for Δp = W. Gate: within 15 % of Wen & Yu. Reported:
 //! the same from the increasing curve, Ergun's (1952) u_mf at the poured bed's
-//! height and ε (Δp = H · Ergun(U, ε) = W), and Δp/W on the fluidized plateaus.
+//! height and ε (Δp = H · Ergun(U, ε) = W), the fixed bed's Δp over Ergun's
+//! on the lowest plateau, and Δp/W on the fluidized plateaus.
 //! `--out DIR`: the PNG of Δp against U, up and down, with W and Ergun's line.
 //! `--quick`: plateaus at 0.5, 1, 2 and down at 1, 0.5 of u_mf,WY, 0.3 s each,
 //! not gated.
@@ -74,6 +75,11 @@ fn crossing(fixed: &[Plateau], w: Real) -> Real {
     }
     // the root of b U² + a U − w in the form that holds as b → 0
     2.0 * w / (a + (a * a + 4.0 * b * w).sqrt())
+}
+
+/// U of the last plateau (the lowest of the decreasing curve).
+fn down_u0(done: &[Plateau]) -> Real {
+    done.last().map_or(Real::NAN, |p| p.u)
 }
 
 /// u with H · Ergun(u, ε) = w, by bisection.
@@ -179,6 +185,14 @@ pub fn validate(
             "Ergun's u_mf at the poured bed (m/s)",
             u_ergun,
             u_wy,
+            Real::INFINITY,
+            "Ergun 1952 at H, eps of the bed (reported)",
+        ),
+        fig(
+            "fixed-bed dp / Ergun's, lowest plateau down",
+            done.last().map_or(Real::NAN, |p| p.dp)
+                / (h0 * ergun(down_u0(&done), eps0, d, rho_f, mu)),
+            1.0,
             Real::INFINITY,
             "Ergun 1952 at H, eps of the bed (reported)",
         ),
