@@ -41,3 +41,4 @@ mod octree_props;
 mod run_restart;
 mod run_threads;
 mod study_records;
+mod twel_bed;
