@@ -172,12 +172,12 @@ mod tests {
 
     /// Reference: Wen & Yu 1966 written out for glass beads (d = 1 mm,
     /// 2500 kg/m³) in water: Ar = 1000 · 1500 · 9.81 · 1e-9/1e-6 = 14 715,
-    /// Re_mf = √(1135.69 + 600.37) − 33.7 = 7.9663, u_mf = 7.9663 mm/s.
+    /// Re_mf = √(1135.69 + 600.372) − 33.7 = 7.9661, u_mf = 7.9661 mm/s.
     #[test]
     fn wen_yu_is_the_correlation() {
         let u = wen_yu(2500.0, 1000.0, 1e-3, 1e-3, 9.81);
         let re = (33.7f64 * 33.7 + 0.0408 * 14_715.0).sqrt() - 33.7;
-        assert!((re - 7.9663).abs() < 1e-4, "{re}");
+        assert!((re - 7.9661).abs() < 1e-4, "{re}");
         assert!((u - re * 1e-3).abs() < 1e-12, "{u}");
     }
 }
