@@ -33,4 +33,6 @@ pub enum Error {
     UnknownCase(String),
     #[error("unknown benchmark '{0}': allowed poisson, navier-stokes, dem")]
     UnknownBench(String),
+    #[error("benchmark {0} has no case '{1}': allowed {2}")]
+    UnknownBenchCase(String, String, String),
 }

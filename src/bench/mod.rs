@@ -13,15 +13,33 @@ use multigrid::Params;
 use octree::{Domain, Tree};
 use parallel::Comm;
 
-/// Run benchmark `name`; `quick` runs the small variant.
-pub fn run(comm: &Comm, name: &str, quick: bool, json: bool) -> Result<(), Error> {
-    parallel::pool::on_this_thread(0, || run_here(comm, name, quick, json))
+/// Run benchmark `name`; `quick` runs the small variant, `case` only the case
+/// of that name.
+pub fn run(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    json: bool,
+    case: Option<&str>,
+) -> Result<(), Error> {
+    parallel::pool::on_this_thread(0, || run_here(comm, name, quick, json, case))
 }
 
-fn run_here(comm: &Comm, name: &str, quick: bool, json: bool) -> Result<(), Error> {
+fn run_here(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    json: bool,
+    case: Option<&str>,
+) -> Result<(), Error> {
     match name {
+        "poisson" if case.is_some() => Err(Error::UnknownBenchCase(
+            name.into(),
+            case.unwrap_or_default().into(),
+            "none: its meshes are built one from the other".into(),
+        )),
         "poisson" => run_poisson(comm, quick, json),
-        "navier-stokes" => run_navier_stokes(comm, quick, json),
+        "navier-stokes" => run_navier_stokes(comm, quick, json, case),
         other => Err(Error::UnknownBench(other.to_string())),
     }
 }
@@ -88,7 +106,12 @@ fn run_poisson(comm: &Comm, quick: bool, json: bool) -> Result<(), Error> {
     Ok(())
 }
 
-fn run_navier_stokes(comm: &Comm, quick: bool, json: bool) -> Result<(), Error> {
+fn run_navier_stokes(
+    comm: &Comm,
+    quick: bool,
+    json: bool,
+    only: Option<&str>,
+) -> Result<(), Error> {
     use navier_stokes::Adaptive;
     let cases: Vec<(String, u8, bool, Option<Adaptive>)> = if quick {
         vec![
@@ -124,7 +147,20 @@ fn run_navier_stokes(comm: &Comm, quick: bool, json: bool) -> Result<(), Error> 
             ),
         ]
     };
+    if let Some(o) = only {
+        if !cases.iter().any(|c| c.0 == o) {
+            let names: Vec<&str> = cases.iter().map(|c| c.0.as_str()).collect();
+            return Err(Error::UnknownBenchCase(
+                "navier-stokes".into(),
+                o.into(),
+                names.join(", "),
+            ));
+        }
+    }
     for (name, level, band, adaptive) in cases {
+        if only.is_some_and(|o| o != name) {
+            continue;
+        }
         let r = navier_stokes::measure_adaptive(
             comm,
             &name,

@@ -39,7 +39,7 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Run a named benchmark (`poisson`, `dem`).
+    /// Run a named benchmark (`poisson`, `navier-stokes`, `dem`).
     Bench {
         /// Which benchmark.
         name: String,
@@ -49,6 +49,9 @@ pub enum Command {
         /// A short run (for CI): smaller meshes, fewer repetitions.
         #[arg(long)]
         quick: bool,
+        /// Only the case of this name (`navier-stokes`: e.g. `adaptive32-128`).
+        #[arg(long)]
+        case: Option<String>,
     },
     /// Print the case-file reference: every key, its default and allowed range.
     Keys,

@@ -41,7 +41,12 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
                 .print(comm, json)
         }
         Command::Check { case, json } => check(comm, &case, json),
-        Command::Bench { name, json, quick } => {
+        Command::Bench {
+            name,
+            json,
+            quick,
+            case,
+        } => {
             if !BENCHES.contains(&name.as_str()) {
                 return Err(BadInput(format!(
                     "unknown benchmark '{name}': allowed {}",
@@ -49,7 +54,8 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
                 ))
                 .into());
             }
-            dispatch::bench(comm, &name, quick, json).with_context(|| format!("benchmark {name}"))
+            dispatch::bench(comm, &name, quick, json, case.as_deref())
+                .with_context(|| format!("benchmark {name}"))
         }
         Command::Validate {
             name,

@@ -7,7 +7,7 @@ use anyhow::Context;
 use octograin::case::Case;
 use octograin::parallel::Comm;
 
-use super::output::Report;
+use super::output::{BadInput, Report};
 
 /// The benchmarks `octograin bench NAME` accepts.
 pub const BENCHES: &[&str] = &["poisson", "navier-stokes", "dem"];
@@ -53,11 +53,23 @@ pub fn mesh_summary(case: &Case) -> anyhow::Result<Report> {
 }
 
 /// Run benchmark `name` (one of `BENCHES`); it prints its own results.
-pub fn bench(comm: &Comm, name: &str, quick: bool, json: bool) -> anyhow::Result<()> {
+pub fn bench(
+    comm: &Comm,
+    name: &str,
+    quick: bool,
+    json: bool,
+    case: Option<&str>,
+) -> anyhow::Result<()> {
     if name == "dem" {
+        if let Some(c) = case {
+            return Err(BadInput(format!(
+                "benchmark dem has no cases to choose from (--case {c})"
+            ))
+            .into());
+        }
         return Ok(octograin::bench::dem::run(comm, quick, json)?);
     }
-    Ok(octograin::bench::run(comm, name, quick, json)?)
+    Ok(octograin::bench::run(comm, name, quick, json, case)?)
 }
 
 /// The validation cases `octograin validate NAME` accepts, with what each checks:

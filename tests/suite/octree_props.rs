@@ -83,6 +83,24 @@ proptest! {
             prop_assert!((now - total).abs() <= 1e-13 * total.abs() * (n as f64 + 1.0), "integral {now} vs {total}");
         }
         check_neighbour_symmetry(&tree);
+        check_search_from_any_leaf(&tree, seeds[0]);
+    }
+}
+
+/// Exact: the outward search from any starting leaf finds the leaf the binary
+/// search over all leaves finds (the leaves are sorted and cover the domain).
+fn check_search_from_any_leaf(tree: &Tree, seed: u64) {
+    let n = tree.len();
+    for i in 0..n {
+        let p = tree.key(i).child(7).position();
+        let mut h = seed ^ (i as u64);
+        for _ in 0..4 {
+            h = h.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1);
+            let near = (h >> 33) as usize % n;
+            assert_eq!(tree.leaf_containing_from(p, near), tree.leaf_containing(p));
+        }
+        assert_eq!(tree.leaf_containing_from(p, 0), i);
+        assert_eq!(tree.leaf_containing_from(p, n - 1), i);
     }
 }
 

@@ -83,11 +83,23 @@ pub fn limited_gradient(v: &[Real], tree: &Tree, i: usize) -> [Real; 3] {
 /// Minmod-limited slope at leaf `i`, reading values through `v(global index)`
 /// (the face neighbours of `i` must be readable: owned or in the ghost layer).
 pub fn limited_gradient_by<V: Fn(usize) -> Real>(v: V, tree: &Tree, i: usize) -> [Real; 3] {
+    let nbrs: [Neighbour; FACES] = std::array::from_fn(|f| tree.face_neighbour(i, f));
+    limited_gradient_with(v, tree, i, &nbrs)
+}
+
+/// `limited_gradient_by` from the face neighbours `nbrs` of leaf `i`, found once
+/// for every field that needs them.
+pub fn limited_gradient_with<V: Fn(usize) -> Real>(
+    v: V,
+    tree: &Tree,
+    i: usize,
+    nbrs: &[Neighbour; FACES],
+) -> [Real; 3] {
     let h = tree.cell_size(i);
     let vi = v(i);
     let mut side = [[None::<Real>; 2]; 3];
-    for f in 0..FACES {
-        let (value, hn) = match tree.face_neighbour(i, f) {
+    for (f, n) in nbrs.iter().enumerate() {
+        let (value, hn) = match *n {
             Neighbour::Boundary => continue,
             Neighbour::Leaf(j) => (v(j), tree.cell_size(j)),
             Neighbour::Finer(js) => (js.iter().map(|&j| v(j)).sum::<Real>() / 4.0, 0.5 * h),
@@ -119,6 +131,36 @@ fn remap_one(v: &[Real], old: &Tree, new: &Tree, remap: &Remap) -> Vec<Real> {
     remap_range(|j| v[j], old, new, remap, 0, new.len())
 }
 
+/// The old leaves refined into the new leaves `lo..hi`, each once, with their
+/// face neighbours on the old tree: a refined leaf's eight children and every
+/// field moved share one neighbour search (it was most of an adapt's time).
+pub struct Refined {
+    /// per distinct refined old leaf: its index and face neighbours
+    old: Vec<(usize, [Neighbour; FACES])>,
+    /// per new leaf of `lo..hi`: its entry in `old` (unused unless refined)
+    slot: Vec<u32>,
+}
+
+impl Refined {
+    pub fn new(old: &Tree, remap: &Remap, lo: usize, hi: usize) -> Refined {
+        let mut first: Vec<usize> = Vec::new();
+        let mut slot = Vec::with_capacity(hi - lo);
+        for o in &remap.origins[lo..hi] {
+            if let Origin::Refined(i) = *o {
+                if first.last() != Some(&(i as usize)) {
+                    first.push(i as usize);
+                }
+            }
+            slot.push(first.len().saturating_sub(1) as u32);
+        }
+        let old = first
+            .par_iter()
+            .map(|&i| (i, std::array::from_fn(|f| old.face_neighbour(i, f))))
+            .collect();
+        Refined { old, slot }
+    }
+}
+
 /// Values on the new leaves `lo..hi` from the old tree's values read through
 /// `v(old global index)`: what a rank computes for the new leaves it owns, from its
 /// owned old leaves and their ghost layer (depth 1 suffices: a merged family's
@@ -131,6 +173,29 @@ pub fn remap_range<V: Fn(usize) -> Real + Sync>(
     lo: usize,
     hi: usize,
 ) -> Vec<Real> {
+    let refined = Refined::new(old, remap, lo, hi);
+    remap_range_with(v, old, new, remap, lo, hi, &refined)
+}
+
+/// `remap_range` with the refined leaves' neighbours found beforehand
+/// (`Refined::new` of the same range); each refined leaf's slope is computed
+/// once, and its children take the bits `remap_range` gives them.
+// the values, the two trees, the remap, the range and the neighbours of one move
+#[allow(clippy::too_many_arguments)]
+pub fn remap_range_with<V: Fn(usize) -> Real + Sync>(
+    v: V,
+    old: &Tree,
+    new: &Tree,
+    remap: &Remap,
+    lo: usize,
+    hi: usize,
+    refined: &Refined,
+) -> Vec<Real> {
+    let slopes: Vec<[Real; 3]> = refined
+        .old
+        .par_iter()
+        .map(|(i, nbrs)| limited_gradient_with(&v, old, *i, nbrs))
+        .collect();
     remap.origins[lo..hi]
         .par_iter()
         .enumerate()
@@ -142,7 +207,7 @@ pub fn remap_range<V: Fn(usize) -> Real + Sync>(
             }
             Origin::Refined(i) => {
                 let i = i as usize;
-                let g = limited_gradient_by(&v, old, i);
+                let g = slopes[refined.slot[m] as usize];
                 let xo = old.centre(i);
                 let xn = new.centre(lo + m);
                 v(i) + (0..3).map(|d| g[d] * (xn[d] - xo[d])).sum::<Real>()

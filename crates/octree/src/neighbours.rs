@@ -1,7 +1,7 @@
 //! Neighbour queries: the leaf across a face (same level, coarser, or the four
 //! finer ones), and every leaf touching a cell by a face, an edge or a corner.
 //!
-//! Queries walk the sorted leaf array by binary search on Morton keys; periodic
+//! Queries search the sorted leaf array outward from the asking leaf; periodic
 //! sides wrap, bounded sides answer `Boundary`. Hot loops should use the cached
 //! lists built from these (`FaceList`, the multigrid levels), not call them per sweep.
 
@@ -42,7 +42,7 @@ impl Tree {
         let Some(p) = self.point_across(k, dir) else {
             return Neighbour::Boundary;
         };
-        let j = self.leaf_at(p);
+        let j = self.leaf_at_from(p, i);
         if self.leaves[j].level() <= k.level() {
             return Neighbour::Leaf(j);
         }
@@ -54,7 +54,7 @@ impl Tree {
         let mut m = 0;
         for c in 0..8 {
             if (c >> axis) & 1 == side {
-                out[m] = self.leaf_containing(n.child(c).position());
+                out[m] = self.leaf_containing_from(n.child(c).position(), j);
                 m += 1;
             }
         }
@@ -77,7 +77,7 @@ impl Tree {
                     let Some(p) = self.point_across(k, dir) else {
                         continue;
                     };
-                    let j = self.leaf_at(p);
+                    let j = self.leaf_at_from(p, i);
                     if self.leaves[j].level() <= k.level() {
                         out.push(j);
                         continue;
@@ -93,7 +93,7 @@ impl Tree {
                             }
                         });
                         if touches {
-                            out.push(self.leaf_containing(n.child(c).position()));
+                            out.push(self.leaf_containing_from(n.child(c).position(), j));
                         }
                     }
                 }

@@ -113,6 +113,51 @@ impl Tree {
         self.leaves.partition_point(|&k| k <= p) - 1
     }
 
+    /// `leaf_at`, searched outward from leaf `near` (see `leaf_containing_from`).
+    #[inline]
+    pub fn leaf_at_from(&self, g: [i64; 3], near: usize) -> usize {
+        let p = self.domain.cell_at(g, MAX_LEVEL);
+        self.leaf_containing_from(p, near)
+    }
+
+    /// `leaf_containing`, by an exponential search outward from leaf `near`
+    /// (Bentley & Yao 1976): a neighbour's leaf lies close on the curve, so this
+    /// touches a few cache lines where a binary search over all leaves touches
+    /// twenty. The same leaf as `leaf_containing`, whatever `near`.
+    #[inline]
+    pub fn leaf_containing_from(&self, p: Key, near: usize) -> usize {
+        let n = self.leaves.len();
+        let near = near.min(n - 1);
+        let (lo, hi) = if self.leaves[near] <= p {
+            // the answer is in near..n: the last leaf <= p
+            let (mut lo, mut step) = (near, 1usize);
+            loop {
+                let probe = near.saturating_add(step);
+                if probe >= n || self.leaves[probe] > p {
+                    break (lo, probe.min(n));
+                }
+                lo = probe;
+                step *= 2;
+            }
+        } else {
+            // the answer is in 0..near
+            let (mut hi, mut step) = (near, 1usize);
+            loop {
+                if step > near {
+                    break (0, hi);
+                }
+                let probe = near - step;
+                if self.leaves[probe] <= p {
+                    break (probe, hi);
+                }
+                hi = probe;
+                step *= 2;
+            }
+        };
+        // leaves[lo] <= p (or lo = 0) and leaves[hi] > p (or hi = n)
+        lo + self.leaves[lo..hi].partition_point(|&k| k <= p) - 1
+    }
+
     /// Index of `key` if it is a leaf.
     pub fn find(&self, key: Key) -> Option<usize> {
         self.leaves.binary_search(&key).ok()

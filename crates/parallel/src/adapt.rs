@@ -8,7 +8,7 @@ use super::comm::Comm;
 use super::ghost;
 use super::migrate::migrate;
 use super::partition::Partition;
-use octree::fields::remap_range;
+use octree::fields::{remap_range_with, Refined};
 use octree::refine::{LevelBounds, Remap};
 use octree::{Mark, Tree};
 
@@ -65,13 +65,14 @@ pub fn adapt_fields_with<P: FnOnce(&Tree) -> Partition>(
     }
     let (lo, hi) = part.range(tree.leaves(), comm.rank());
     let new_part = partition(tree);
+    let refined = Refined::new(&old, &remap, lo, hi);
     for (f, local) in fields.iter_mut().zip(&locals) {
         let read = |g: usize| {
             local[layout
                 .local(g)
                 .expect("adapt reads only owned and ghost leaves")]
         };
-        let v = remap_range(read, &old, tree, &remap, lo, hi);
+        let v = remap_range_with(read, &old, tree, &remap, lo, hi, &refined);
         *f = migrate(comm, part, &new_part, tree.leaves(), &v);
     }
     *part = new_part;
