@@ -105,7 +105,8 @@ impl Level {
         } else {
             let k = (k - SPARSE) as usize;
             let (a, b) = (self.irr_off[k] as usize, self.irr_off[k + 1] as usize);
-            sparse_dot(&self.irr_col[a..b], &self.irr_coef[a..b], x)
+            let p = self.irr_pat[k] as usize;
+            sparse_dot(&self.irr_col[a..b], &self.irr_coef[p..p + (b - a)], x)
         }
     }
 

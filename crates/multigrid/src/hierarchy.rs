@@ -12,12 +12,17 @@ use super::stencil::{row, Row, Side};
 use math::{Real, Vec3, FACES};
 use octree::{Key, Tree, MAX_LEVEL};
 use parallel::{Comm, Exchange, Layout, Partition};
+use std::collections::HashMap;
 
 /// `row_kind` at or above this: a sparse row (index `row_kind − SPARSE`).
 pub(super) const SPARSE: u32 = 1 << 31;
 /// `row_kind` in `ISOTROPIC..SPARSE`: a regular row whose six coefficients are one
-/// number (constant β away from walls: most cells), kept once in `coef1`; below it,
-/// a regular row with six coefficients in `coef`.
+/// number (constant β away from walls: most cells), kept in `coef1`; below it,
+/// a regular row with six coefficients in `coef`. Rows with the same
+/// coefficients (bit for bit) share one entry of `coef1`, `coef` or `irr_coef`:
+/// with constant β they depend only on a cell's level and its level-jump
+/// pattern, so a level holds a few dozen distinct ones whatever its size, and
+/// the smoother streams the neighbour indices alone.
 pub(super) const ISOTROPIC: u32 = 1 << 30;
 pub(super) const SAME_CELL: u8 = u8::MAX;
 
@@ -40,8 +45,11 @@ pub struct Level {
     /// per owned cell: the index of its regular row in `coef`, or SPARSE + the
     /// index of its sparse row
     pub(super) row_kind: Vec<u32>,
+    /// sparse row k: columns `irr_col[irr_off[k]..irr_off[k + 1]]`, coefficients
+    /// as many from `irr_coef[irr_pat[k]..]` (shared between equal rows)
     pub(super) irr_off: Vec<u32>,
     pub(super) irr_col: Vec<u32>,
+    pub(super) irr_pat: Vec<u32>,
     pub(super) irr_coef: Vec<Real>,
     /// per colour: the cells updated in place, their rows packed in sweep order
     pub(super) safe: [Packed; 2],
@@ -96,6 +104,7 @@ impl Level {
             + self.coef1.len() * size_of::<Real>()
             + self.irr_off.len() * 4
             + self.irr_col.len() * 4
+            + self.irr_pat.len() * 4
             + self.irr_coef.len() * 8
             + (self.safe[0].len() + self.safe[1].len()) * Packed::BYTES_PER_ROW
             + (self.deferred[0].len() + self.deferred[1].len()) * 4
@@ -288,12 +297,13 @@ fn level_from_rows(
         size_of_level: std::array::from_fn(|l| t.domain().cell_size(l as u8)),
         nbr: Vec::with_capacity(hi - lo),
         coef: Vec::new(),
-        coef1: Vec::with_capacity(hi - lo),
+        coef1: Vec::new(),
         diag: Vec::with_capacity(hi - lo),
         lambda,
         row_kind: Vec::with_capacity(hi - lo),
         irr_off: vec![0],
         irr_col: Vec::new(),
+        irr_pat: Vec::new(),
         irr_coef: Vec::new(),
         safe: [Packed::default(), Packed::default()],
         deferred: [Vec::new(), Vec::new()],
@@ -308,6 +318,10 @@ fn level_from_rows(
         layout: Layout::default(),
         exchange: Exchange::default(),
     };
+    // the distinct coefficient sets, by their bits
+    let mut iso_of: HashMap<u64, u32> = HashMap::new();
+    let mut reg_of: HashMap<[u64; FACES], u32> = HashMap::new();
+    let mut pat_of: HashMap<Vec<u64>, u32> = HashMap::new();
     for (m, rw) in rows.iter().enumerate() {
         let g = lo + m;
         lev.diag.push(rw.diag);
@@ -318,18 +332,29 @@ fn level_from_rows(
                 .iter()
                 .all(|e| e.1 == rw.entries[0].1 && e.0 != g);
         if iso {
-            lev.row_kind.push(ISOTROPIC + lev.coef1.len() as u32);
-            lev.coef1.push(rw.entries[0].1);
+            let c = rw.entries[0].1;
+            let at = *iso_of.entry(c.to_bits()).or_insert_with(|| {
+                lev.coef1.push(c);
+                (lev.coef1.len() - 1) as u32
+            });
+            lev.row_kind.push(ISOTROPIC + at);
         } else if rw.regular {
-            lev.row_kind.push(lev.coef.len() as u32);
-            lev.coef.push(std::array::from_fn(|f| rw.entries[f].1));
+            let c: [Real; FACES] = std::array::from_fn(|f| rw.entries[f].1);
+            let at = *reg_of.entry(c.map(Real::to_bits)).or_insert_with(|| {
+                lev.coef.push(c);
+                (lev.coef.len() - 1) as u32
+            });
+            lev.row_kind.push(at);
         } else {
             lev.row_kind.push(SPARSE + (lev.irr_off.len() - 1) as u32);
-            for &(k, w) in &rw.entries {
-                lev.irr_col.push(loc(k));
-                lev.irr_coef.push(w);
-            }
+            lev.irr_col.extend(rw.entries.iter().map(|e| loc(e.0)));
             lev.irr_off.push(lev.irr_col.len() as u32);
+            let bits: Vec<u64> = rw.entries.iter().map(|e| e.1.to_bits()).collect();
+            let at = *pat_of.entry(bits).or_insert_with(|| {
+                lev.irr_coef.extend(rw.entries.iter().map(|e| e.1));
+                (lev.irr_coef.len() - rw.entries.len()) as u32
+            });
+            lev.irr_pat.push(at);
         }
         if li == 0 {
             for &(x, c) in &rw.dirichlet {
