@@ -81,7 +81,8 @@ impl Level {
     /// Σ_{j≠i} a_ij x_j for owned cell i.
     #[inline]
     pub(super) fn off_diag(&self, i: usize, x: &[Real]) -> Real {
-        self.off_diag_row(self.row_kind[i], &self.nbr[i], x)
+        let r = self.pos[i] as usize;
+        self.off_diag_row(self.rows.kind[r], &self.rows.nbr[r], x)
     }
 
     /// Σ_{j≠i} a_ij x_j of the row of kind `k` and face neighbours `n`.
@@ -110,9 +111,12 @@ impl Level {
         }
     }
 
+    /// The relaxed value of the cell of row `r` of `rows`.
     #[inline]
-    fn relaxed(&self, i: usize, x: &[Real], omega: Real) -> Real {
-        self.relaxed_row(i, self.diag[i], self.row_kind[i], &self.nbr[i], x, omega)
+    fn relaxed_at<X: Values + ?Sized>(&self, r: usize, x: &X, omega: Real) -> Real {
+        let pk = &self.rows;
+        let i = pk.cell[r] as usize;
+        self.relaxed_row(i, pk.diag[r], pk.kind[r], &pk.nbr[r], x, omega)
     }
 
     /// The relaxed value of cell i, whose row has diagonal `diag` (without λ), kind
@@ -143,9 +147,10 @@ impl Level {
             // the rows that read their own colour, from the values at the start of
             // the half-sweep (each a function of those alone: any split gives the bits)
             let late: Vec<Real> = self.deferred[c]
-                .par_iter()
+                .clone()
+                .into_par_iter()
                 .with_min_len(1024)
-                .map(|&i| self.relaxed(i as usize, &self.x, omega))
+                .map(|r| self.relaxed_at(r, &self.x[..], omega))
                 .collect();
             // the rows updated in place: each writes its own cell and reads only itself
             // and the other colour, so every read sees the start-of-half-sweep value;
@@ -154,21 +159,20 @@ impl Level {
             {
                 let xa = as_atomic(&mut x);
                 let me = &*self;
-                let pk = &me.safe[c];
+                let rows = me.safe[c].clone();
                 const CHUNK: usize = 4096;
-                (0..pk.len().div_ceil(CHUNK))
+                (0..rows.len().div_ceil(CHUNK))
                     .into_par_iter()
                     .for_each(|ch| {
-                        for j in ch * CHUNK..((ch + 1) * CHUNK).min(pk.len()) {
-                            let i = pk.cell[j] as usize;
-                            let v =
-                                me.relaxed_row(i, pk.diag[j], pk.kind[j], &pk.nbr[j], xa, omega);
-                            xa[i].store(v.to_bits(), Relaxed);
+                        let a = rows.start + ch * CHUNK;
+                        for r in a..(a + CHUNK).min(rows.end) {
+                            let v = me.relaxed_at(r, xa, omega);
+                            xa[me.rows.cell[r] as usize].store(v.to_bits(), Relaxed);
                         }
                     });
             }
-            for (&i, v) in self.deferred[c].iter().zip(late) {
-                x[i as usize] = v;
+            for (r, v) in self.deferred[c].clone().zip(late) {
+                x[self.rows.cell[r] as usize] = v;
             }
             self.x = x;
         }
@@ -179,14 +183,17 @@ impl Level {
         self.exchange.run(comm, &mut self.x, 1);
         let n = self.n_own();
         let (x, b) = (&self.x, &self.b);
-        let (diag, lambda) = (&self.diag, self.lambda);
+        let (diag, pos, lambda) = (&self.rows.diag, &self.pos, self.lambda);
         let mut r = std::mem::take(&mut self.r);
         let me = &*self;
         r[..n]
             .par_iter_mut()
             .with_min_len(1024)
             .enumerate()
-            .for_each(|(i, r)| *r = b[i] - (diag[i] + lambda) * x[i] - me.off_diag(i, x));
+            .for_each(|(i, r)| {
+                let d = diag[pos[i] as usize];
+                *r = b[i] - (d + lambda) * x[i] - me.off_diag(i, x)
+            });
         self.r = r;
     }
 
@@ -204,7 +211,7 @@ impl Level {
 
     /// Central gradient of x at owned cell i from its face representatives.
     fn gradient(&self, i: usize) -> [Real; 3] {
-        let n = &self.nbr[i];
+        let n = &self.rows.nbr[self.pos[i] as usize];
         let h = self.h(i);
         std::array::from_fn(|a| {
             let (lo, hi) = (n[2 * a] as usize, n[2 * a + 1] as usize);

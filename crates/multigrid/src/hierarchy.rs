@@ -13,6 +13,7 @@ use math::{Real, Vec3, FACES};
 use octree::{Key, Tree, MAX_LEVEL};
 use parallel::{Comm, Exchange, Layout, Partition};
 use std::collections::HashMap;
+use std::ops::Range;
 
 /// `row_kind` at or above this: a sparse row (index `row_kind − SPARSE`).
 pub(super) const SPARSE: u32 = 1 << 31;
@@ -34,27 +35,24 @@ pub struct Level {
     /// level of each local cell; its size is `size_of_level[level]`
     pub(super) level: Vec<u8>,
     pub(super) size_of_level: [Real; MAX_LEVEL as usize + 1],
-    pub(super) nbr: Vec<[u32; FACES]>,
+    /// every owned cell's row, once, in sweep order: the in-place cells of
+    /// colour 0 (`safe[0]`), of colour 1, then the deferred ones of each colour
+    pub(super) rows: Packed,
+    /// per owned cell: its row in `rows`
+    pub(super) pos: Vec<u32>,
     pub(super) coef: Vec<[Real; FACES]>,
     pub(super) coef1: Vec<Real>,
-    /// the diagonal without λ: the operator is diag + λ, so that a new λ
-    /// (`Multigrid::set_lambda`) leaves no rounding behind and a rebuilt
-    /// hierarchy has the same bits as one that has been through many λ
-    pub(super) diag: Vec<Real>,
     pub(super) lambda: Real,
-    /// per owned cell: the index of its regular row in `coef`, or SPARSE + the
-    /// index of its sparse row
-    pub(super) row_kind: Vec<u32>,
     /// sparse row k: columns `irr_col[irr_off[k]..irr_off[k + 1]]`, coefficients
     /// as many from `irr_coef[irr_pat[k]..]` (shared between equal rows)
     pub(super) irr_off: Vec<u32>,
     pub(super) irr_col: Vec<u32>,
     pub(super) irr_pat: Vec<u32>,
     pub(super) irr_coef: Vec<Real>,
-    /// per colour: the cells updated in place, their rows packed in sweep order
-    pub(super) safe: [Packed; 2],
-    /// per colour: the cells that touch their own colour
-    pub(super) deferred: [Vec<u32>; 2],
+    /// per colour: the rows of the cells updated in place
+    pub(super) safe: [Range<usize>; 2],
+    /// per colour: the rows of the cells that touch their own colour
+    pub(super) deferred: [Range<usize>; 2],
     /// restriction from the finer level: per owned cell, its sources there
     pub(super) restrict_off: Vec<u32>,
     pub(super) restrict_src: Vec<u32>,
@@ -69,10 +67,16 @@ pub struct Level {
     pub(super) r: Vec<Real>,
 }
 
-/// One colour's in-place cells with copies of their rows (neighbours, row kind,
-/// diagonal) side by side in sweep order: a half-sweep streams them instead of
-/// reading every other row of the level's arrays, which brought each cache line in
-/// twice, once per colour (the smoother's gather was 40 % of a sphere run).
+/// Rows (cell, face neighbours, row kind, diagonal) side by side in sweep
+/// order: a half-sweep streams its colour's rows instead of reading every
+/// other row of arrays in cell order, which brought each cache line in twice,
+/// once per colour (the smoother's gather was 40 % of a sphere run); cell-order
+/// readers go through `Level::pos`, whose rows then come from two nearly
+/// sequential streams. `kind` is the index of a regular row's coefficients in
+/// `coef`, ISOTROPIC + one in `coef1`, or SPARSE + the sparse row's index;
+/// `diag` the diagonal without λ: the operator is diag + λ, so that a new λ
+/// (`Multigrid::set_lambda`) leaves no rounding behind and a rebuilt
+/// hierarchy has the same bits as one that has been through many λ.
 #[derive(Clone, Debug, Default)]
 pub struct Packed {
     pub(super) cell: Vec<u32>,
@@ -99,15 +103,14 @@ impl Level {
         use std::mem::size_of;
         let n = self.level.len();
         n * (size_of::<Real>() * 3 + 1)
-            + self.nbr.len() * (size_of::<[u32; FACES]>() + size_of::<Real>() + 4)
+            + self.rows.len() * Packed::BYTES_PER_ROW
+            + self.pos.len() * 4
             + self.coef.len() * size_of::<[Real; FACES]>()
             + self.coef1.len() * size_of::<Real>()
             + self.irr_off.len() * 4
             + self.irr_col.len() * 4
             + self.irr_pat.len() * 4
             + self.irr_coef.len() * 8
-            + (self.safe[0].len() + self.safe[1].len()) * Packed::BYTES_PER_ROW
-            + (self.deferred[0].len() + self.deferred[1].len()) * 4
             + self.restrict_off.len() * 4
             + self.restrict_src.len() * 4
             + self.parent.len() * 5
@@ -295,18 +298,17 @@ fn level_from_rows(
         n_global: t.len(),
         level: (0..nloc).map(|l| t.level(layout.global(l))).collect(),
         size_of_level: std::array::from_fn(|l| t.domain().cell_size(l as u8)),
-        nbr: Vec::with_capacity(hi - lo),
+        rows: Packed::default(),
+        pos: vec![0; hi - lo],
         coef: Vec::new(),
         coef1: Vec::new(),
-        diag: Vec::with_capacity(hi - lo),
         lambda,
-        row_kind: Vec::with_capacity(hi - lo),
         irr_off: vec![0],
         irr_col: Vec::new(),
         irr_pat: Vec::new(),
         irr_coef: Vec::new(),
-        safe: [Packed::default(), Packed::default()],
-        deferred: [Vec::new(), Vec::new()],
+        safe: [0..0, 0..0],
+        deferred: [0..0, 0..0],
         restrict_off: Vec::new(),
         restrict_src: Vec::new(),
         parent: Vec::new(),
@@ -322,10 +324,11 @@ fn level_from_rows(
     let mut iso_of: HashMap<u64, u32> = HashMap::new();
     let mut reg_of: HashMap<[u64; FACES], u32> = HashMap::new();
     let mut pat_of: HashMap<Vec<u64>, u32> = HashMap::new();
+    // each row's kind, and its class: 0, 1 in place by colour, 2, 3 deferred
+    let mut kinds: Vec<u32> = Vec::with_capacity(hi - lo);
+    let mut class: Vec<u8> = Vec::with_capacity(hi - lo);
     for (m, rw) in rows.iter().enumerate() {
         let g = lo + m;
-        lev.diag.push(rw.diag);
-        lev.nbr.push(rw.reps.map(&loc));
         let iso = rw.regular
             && rw
                 .entries
@@ -337,16 +340,16 @@ fn level_from_rows(
                 lev.coef1.push(c);
                 (lev.coef1.len() - 1) as u32
             });
-            lev.row_kind.push(ISOTROPIC + at);
+            kinds.push(ISOTROPIC + at);
         } else if rw.regular {
             let c: [Real; FACES] = std::array::from_fn(|f| rw.entries[f].1);
             let at = *reg_of.entry(c.map(Real::to_bits)).or_insert_with(|| {
                 lev.coef.push(c);
                 (lev.coef.len() - 1) as u32
             });
-            lev.row_kind.push(at);
+            kinds.push(at);
         } else {
-            lev.row_kind.push(SPARSE + (lev.irr_off.len() - 1) as u32);
+            kinds.push(SPARSE + (lev.irr_off.len() - 1) as u32);
             lev.irr_col.extend(rw.entries.iter().map(|e| loc(e.0)));
             lev.irr_off.push(lev.irr_col.len() as u32);
             let bits: Vec<u64> = rw.entries.iter().map(|e| e.1.to_bits()).collect();
@@ -366,15 +369,32 @@ fn level_from_rows(
             .entries
             .iter()
             .any(|&(k, w)| k != g && w != 0.0 && colours[k] == me);
-        if same {
-            lev.deferred[me as usize].push(m as u32);
-        } else {
-            let pk = &mut lev.safe[me as usize];
-            pk.cell.push(m as u32);
-            pk.nbr.push(lev.nbr[m]);
-            pk.kind.push(lev.row_kind[m]);
-            pk.diag.push(lev.diag[m]);
-        }
+        class.push(me + if same { 2 } else { 0 });
+    }
+    // the rows in sweep order, class by class, each class in cell order
+    let mut start = [0usize; 5];
+    for &c in &class {
+        start[c as usize + 1] += 1;
+    }
+    for c in 0..4 {
+        start[c + 1] += start[c];
+    }
+    lev.safe = [start[0]..start[1], start[1]..start[2]];
+    lev.deferred = [start[2]..start[3], start[3]..start[4]];
+    let mut next = start;
+    let mut order = vec![0u32; hi - lo];
+    for (m, &c) in class.iter().enumerate() {
+        let r = next[c as usize];
+        next[c as usize] += 1;
+        order[r] = m as u32;
+        lev.pos[m] = r as u32;
+    }
+    for &m in &order {
+        let m = m as usize;
+        lev.rows.cell.push(m as u32);
+        lev.rows.nbr.push(rows[m].reps.map(&loc));
+        lev.rows.kind.push(kinds[m]);
+        lev.rows.diag.push(rows[m].diag);
     }
     if li > 0 {
         lev.restrict_off.push(0);
