@@ -28,6 +28,8 @@ pub struct Record {
     pub max_divergence: f64,
     pub setup_s: f64,
     pub checksum: String,
+    /// the pressure solver's finest rows at the end, this rank's
+    pub rows: multigrid::Rows,
 }
 
 pub fn taylor_green(x: Vec3) -> Vec3 {
@@ -151,6 +153,7 @@ pub fn measure_adaptive(
         max_divergence: maxdiv,
         setup_s,
         checksum: format!("{sum:016x}"),
+        rows: flow.pressure_rows(),
     })
 }
 

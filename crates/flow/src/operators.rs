@@ -14,6 +14,7 @@ use multigrid::stencil::{moved_value, wall_gradient};
 use octree::{FaceList, Key, Tree, MAX_LEVEL};
 use parallel::{ghost, Comm, Exchange, Layout, Partition};
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// One sparse row: (cell, weight) pairs.
 type Row = Vec<(usize, Real)>;
@@ -42,12 +43,18 @@ pub struct BoundaryFaceG {
     pub area: Real,
 }
 
-/// Compressed rows of (local column, weight).
+/// Compressed rows of (local column, weight). Rows with the same weights, bit
+/// for bit, share them (`pat`): at level jumps they depend only on the jump's
+/// geometry, so a mesh holds a few thousand distinct rows whatever its size.
 #[derive(Clone, Debug, Default)]
 pub struct Csr {
     pub off: Vec<u32>,
     pub col: Vec<u32>,
+    /// per row: where its weights start in `w`
+    pub pat: Vec<u32>,
     pub w: Vec<Real>,
+    /// the weights already kept, by their bits (while building)
+    seen: HashMap<Vec<u64>, u32>,
 }
 
 impl Csr {
@@ -55,16 +62,36 @@ impl Csr {
         if self.off.is_empty() {
             self.off.push(0);
         }
+        let start = self.col.len();
+        let mut bits = Vec::new();
+        let mut ws = Vec::new();
         for (c, w) in row {
             self.col.push(c);
-            self.w.push(w);
+            bits.push(w.to_bits());
+            ws.push(w);
         }
+        let at = *self.seen.entry(bits).or_insert_with(|| {
+            self.w.extend(&ws);
+            (self.w.len() - ws.len()) as u32
+        });
+        self.pat.push(at);
         self.off.push(self.col.len() as u32);
+        debug_assert_eq!(self.col.len() - start, ws.len());
+    }
+    /// Drop what only the building needed.
+    fn finish(mut self) -> Csr {
+        self.seen = HashMap::new();
+        self
     }
     #[inline]
     pub fn dot(&self, r: usize, x: &[Real]) -> Real {
         let (a, b) = (self.off[r] as usize, self.off[r + 1] as usize);
-        (a..b).map(|e| self.w[e] * x[self.col[e] as usize]).sum()
+        let w = &self.w[self.pat[r] as usize..];
+        (a..b).map(|e| w[e - a] * x[self.col[e] as usize]).sum()
+    }
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        (self.off.len() + self.col.len() + self.pat.len()) * 4 + self.w.len() * 8
     }
 }
 
@@ -208,10 +235,10 @@ impl FlowMesh {
             layout,
             exchange,
             faces,
-            grad,
-            interp,
+            grad: grad.finish(),
+            interp: interp.finish(),
             bfaces,
-            bgrad,
+            bgrad: bgrad.finish(),
             bgrad_wall,
             side_off,
             side_face,
@@ -340,7 +367,9 @@ impl FlowMesh {
     /// Bytes of this mesh's lists.
     pub fn bytes(&self) -> usize {
         self.faces.len() * std::mem::size_of::<FaceG>()
-            + (self.grad.col.len() + self.interp.col.len()) * 12
+            + self.grad.bytes()
+            + self.interp.bytes()
+            + self.bgrad.bytes()
             + self.bfaces.len() * std::mem::size_of::<BoundaryFaceG>()
             + self.side_face.len() * 4
             + self.side_off.len() * 4

@@ -128,6 +128,11 @@ impl Flow {
         }
     }
 
+    /// The pressure hierarchy's finest rows by kind, on this rank.
+    pub fn pressure_rows(&self) -> multigrid::Rows {
+        self.solvers[self.pressure].1.rows()
+    }
+
     /// Bytes of the multigrid hierarchies (pressure and viscous).
     pub fn solver_bytes(&self) -> usize {
         self.solvers.iter().map(|(_, m)| m.bytes()).sum()

@@ -98,6 +98,25 @@ impl Level {
         self.layout.n_own
     }
 
+    /// The rows of this level by kind.
+    pub fn row_counts(&self) -> super::Rows {
+        let mut out = super::Rows {
+            deferred: self.deferred[0].len() + self.deferred[1].len(),
+            sparse: self.irr_off.len() - 1,
+            sparse_entries: self.irr_col.len(),
+            distinct_coefficients: self.coef1.len() + self.coef.len() + self.irr_coef.len(),
+            ..Default::default()
+        };
+        for &k in &self.rows.kind {
+            if (ISOTROPIC..SPARSE).contains(&k) {
+                out.isotropic += 1;
+            } else if k < ISOTROPIC {
+                out.regular += 1;
+            }
+        }
+        out
+    }
+
     /// Bytes held by this level's solver arrays.
     pub fn bytes(&self) -> usize {
         use std::mem::size_of;

@@ -89,6 +89,22 @@ impl Stats {
     }
 }
 
+/// A level's rows by kind: the cost of a sweep is about one gather per entry.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Rows {
+    /// six same-level neighbours, one coefficient
+    pub isotropic: usize,
+    /// six same-level neighbours or sides, six coefficients
+    pub regular: usize,
+    /// rows at level jumps (and second-order walls): sparse, with their entries
+    pub sparse: usize,
+    pub sparse_entries: usize,
+    /// rows that read their own colour, updated from the half-sweep's start
+    pub deferred: usize,
+    /// distinct coefficient sets kept for all of them
+    pub distinct_coefficients: usize,
+}
+
 /// Why a solve failed.
 #[derive(Debug, thiserror::Error)]
 pub enum MgError {
@@ -228,6 +244,10 @@ impl Multigrid {
     /// Solver storage over all levels on this rank.
     pub fn bytes(&self) -> usize {
         self.levels.iter().map(|l| l.bytes()).sum()
+    }
+    /// The finest level's rows on this rank by kind (see `Rows`).
+    pub fn rows(&self) -> Rows {
+        self.levels[0].row_counts()
     }
     /// Owned cells summed over the levels: what the V-cycles smooth on this rank
     /// (`parallel::partition::hierarchy_cells` predicts it from the tree alone).
