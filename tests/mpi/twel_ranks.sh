@@ -62,18 +62,15 @@ mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate meso-settling --quick
 echo "validate meso-settling --quick, 1 rank vs 2 ranks:"; paste "$tmp/s1.txt" "$tmp/s2.txt"
 grep -q "U_t" "$tmp/s1.txt" || { echo "FAIL: no U_t printed"; exit 1; }
 diff "$tmp/s1.txt" "$tmp/s2.txt" || { echo "FAIL: the settling sphere differs between 1 and 2 ranks"; exit 1; }
-# The fluidized bed of `validate meso-bed --quick` (2000 grains blown through
-# from the floor, Gaussian kernel, stochastic drag, to t = 0.5 s): the same bits
-# of every figure but the speeds (dp, bed height, eps profile, theta) on 1 and 2
-# ranks (reference: exact, as above).
-figs() { python3 -c 'import sys, json
-d = json.load(sys.stdin)
-for f in d["figures"]:
-    if not f["metric"].endswith("-steps/s"):
-        print(f["name"], f["metric"], repr(f["value"]), f["cells"], f["steps"])'; }
-"$BIN" validate meso-bed --quick --json | figs > "$tmp/b1.txt"
-mpirun --bind-to none --oversubscribe -n 2 "$BIN" validate meso-bed --quick --json | figs > "$tmp/b2.txt"
-echo "validate meso-bed --quick, 1 rank vs 2 ranks (first rows):"; paste "$tmp/b1.txt" "$tmp/b2.txt" | sed -n 1,4p
-grep -q "buoyant weight" "$tmp/b1.txt" || { echo "FAIL: no dp printed"; exit 1; }
+# The fluidized bed (tests/cases/good/twel_bed_short.toml: the 2000 grains of
+# cases/twel_fluidized_bed.toml blown through from the floor, an inlet and an
+# outflow side, Gaussian kernel, stochastic drag, its first 50 steps): the same
+# checksum, steps and mean grain velocity on 1 and 2 ranks (reference: exact,
+# as above).
+BED=tests/cases/good/twel_bed_short.toml
+"$BIN" run "$BED" --json --no-progress --out "$tmp/b1" | mesosum > "$tmp/b1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run "$BED" --json --no-progress --out "$tmp/b2" | mesosum > "$tmp/b2.txt"
+echo "run $BED, 1 rank vs 2 ranks:"; paste "$tmp/b1.txt" "$tmp/b2.txt"
+grep -q " 50 " "$tmp/b1.txt" || { echo "FAIL: the bed did not make its 50 steps"; exit 1; }
 diff "$tmp/b1.txt" "$tmp/b2.txt" || { echo "FAIL: the fluidized bed differs between 1 and 2 ranks"; exit 1; }
 echo "twel_ranks: ok"
