@@ -101,9 +101,14 @@ fn particles(c: &Checker, d: &case::DlmfdSpec, case: &Case) -> Result<(), CaseEr
             c.index.line_of("mesh.max_level"),
             "mesh.max_level",
             case.mesh.max_level,
-            format!(
-                "{level} (the surface level of dlmfd.refine.cells_per_diameter = {n}), or leave it out"
-            ),
+            match d.refine.boundary_layer_cells {
+                0 => format!(
+                    "{level} (the surface level of dlmfd.refine.cells_per_diameter = {n}), or leave it out"
+                ),
+                b => format!(
+                    "{level} (the surface level of dlmfd.refine.boundary_layer_cells = {b} over cells_per_diameter = {n}), or leave it out"
+                ),
+            },
         ));
     }
     c.ensure(

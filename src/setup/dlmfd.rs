@@ -13,7 +13,10 @@
 //! diameter for a non-sphere), or `mesh.max_level` when that key is 0; the
 //! wavelet criterion refines the wake up to `dlmfd.refine.wake_cells_per_diameter`
 //! (0: the surface's), so a thin boundary layer need not drag the whole wake to
-//! its level. With
+//! its level. `dlmfd.refine.boundary_layer_cells` = N raises the surface level
+//! until N cells span the boundary layer d Re^(-1/2) (`dlmfd::BoundaryLayer`;
+//! Re = U d / ν, U the fastest inlet, particle or `dlmfd.velocity_scale`) and
+//! keeps the wake at the level of `cells_per_diameter`. With
 //! `dlmfd.velocity_scale` = U_s > 0 the step is capped at cfl · h / U_s at the
 //! surface cell size h: a fluid at rest gives the CFL rule nothing to go on, and
 //! U_s says how fast it will soon move (ten Cate's gravitational scale
@@ -24,7 +27,8 @@ use dlmfd::coupling::check_particles;
 use crate::setup::flow as flow_setup;
 use case::{Case, CaseError, DlmfdSpec, MotionSpec, ParticleShape};
 use dlmfd::{
-    DlmfdError, DlmfdParams, GapRefine, Motion, Particle, Setup, SurfaceRefine, Trajectory,
+    BoundaryLayer, DlmfdError, DlmfdParams, GapRefine, Motion, Particle, Setup, SurfaceRefine,
+    Trajectory,
 };
 use flow::AdaptParams;
 use math::Real;
@@ -259,6 +263,11 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
     refine.shell = d.refine.shell;
     refine.grading = d.refine.grading;
     let bc = flow_setup::boundaries(&domain, &f.sides);
+    // the level of cells_per_diameter: the floor of the boundary layer's, the wake's
+    let floor_level = refine.max_level;
+    if d.refine.boundary_layer_cells > 0 {
+        boundary_layer(d, f, &bc, &particles, &domain, &mut refine, file)?;
+    }
     refine.gap = gap_refine(&d.refine, &bc, refine.max_level, file)?;
     let mut flow = flow_setup::params(f);
     if d.velocity_scale > 0.0 {
@@ -272,7 +281,15 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
         wavelet_max_level: refine.max_level,
     };
     // the wake's cap: log2(surface / wake cells per D) levels below the surface
-    if let w @ 1.. = d.refine.wake_cells_per_diameter {
+    if d.refine.boundary_layer_cells > 0 {
+        // the boundary layer's levels are the surface's alone: the wake keeps
+        // cells_per_diameter's level, or wake_cells_per_diameter's below it
+        let below = match d.refine.wake_cells_per_diameter {
+            0 => 0,
+            w => (d.refine.cells_per_diameter / w).trailing_zeros() as u8,
+        };
+        adapt.wavelet_max_level = floor_level.saturating_sub(below).max(min_level);
+    } else if let w @ 1.. = d.refine.wake_cells_per_diameter {
         adapt.cap_wavelet(d.refine.cells_per_diameter / w);
     }
     Ok(Setup {
@@ -287,6 +304,62 @@ pub fn build(case: &Case, file: &str) -> Result<Setup, CaseError> {
         adapt_every: f.adapt.every as u64,
         end_time: f.end_time,
         steps: case.run.steps as u64,
+    })
+}
+
+/// `refine` at the level of `dlmfd.refine.boundary_layer_cells`
+/// (`dlmfd::BoundaryLayer`): Re = U d / ν with d the resolved diameter and U the
+/// fastest of the inlet sides, the particles' velocities and
+/// `dlmfd.velocity_scale` (the fixed-sphere studies: the inlet at x_lo).
+fn boundary_layer(
+    d: &DlmfdSpec,
+    f: &case::FlowSpec,
+    bc: &flow::Boundaries,
+    particles: &[Particle],
+    domain: &octree::Domain,
+    refine: &mut SurfaceRefine,
+    file: &str,
+) -> Result<(), CaseError> {
+    let key = "dlmfd.refine.boundary_layer_cells";
+    let n = d.refine.boundary_layer_cells;
+    let inlets = bc.sides.iter().filter_map(|w| match w {
+        flow::Wall::Inlet { velocity } | flow::Wall::ParabolicInlet { velocity } => {
+            Some(math::vec3::norm(*velocity))
+        }
+        _ => None,
+    });
+    let moving = particles.iter().map(|p| math::vec3::norm(p.velocity));
+    let u = inlets
+        .chain(moving)
+        .fold(d.velocity_scale.max(0.0), Real::max);
+    if !(u > 0.0 && f.nu > 0.0) {
+        return Err(bad(
+            file,
+            key.into(),
+            n,
+            format!(
+                "{}: here U = {u} (no inlet side, moving particle or dlmfd.velocity_scale) and flow.nu = {}",
+                case::keys::allowed(key),
+                f.nu
+            ),
+        ));
+    }
+    let layer = BoundaryLayer {
+        cells: n,
+        reynolds: u * resolved_diameter(particles) / f.nu,
+        diameter: resolved_diameter(particles),
+    };
+    layer.apply(domain, refine).map_err(|e| {
+        bad(
+            file,
+            key.into(),
+            n,
+            format!(
+                "{} ({e}; Re = {})",
+                case::keys::allowed(key),
+                layer.reynolds
+            ),
+        )
     })
 }
 

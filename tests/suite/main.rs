@@ -17,6 +17,7 @@ mod dem_run;
 mod dem_shapes;
 mod dem_vtkhdf;
 mod dlmfd_bouncing;
+mod dlmfd_boundary_layer;
 mod dlmfd_constraint;
 mod dlmfd_free;
 mod dlmfd_imposed;

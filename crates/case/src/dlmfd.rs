@@ -113,6 +113,10 @@ pub struct RefineSurfaceSpec {
     /// A gap narrower than this many surface cells is refined until it holds
     /// about this many cells.
     pub gap_cells: Real,
+    /// Cells across the boundary-layer thickness d Re^(-1/2) at the surface
+    /// (`dlmfd::BoundaryLayer`); 0: off, the surface level is
+    /// `cells_per_diameter`'s.
+    pub boundary_layer_cells: u32,
 }
 
 impl Default for RefineSurfaceSpec {
@@ -125,6 +129,7 @@ impl Default for RefineSurfaceSpec {
             wake_cells_per_diameter: 0,
             gap_levels: 0,
             gap_cells: 2.0,
+            boundary_layer_cells: 0,
         }
     }
 }

@@ -106,6 +106,13 @@ pub fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseError> {
         real(r.gap_cells),
         None,
     )?;
+    let b = r.boundary_layer_cells;
+    c.ensure(
+        b == 0 || (b <= 8 && n > 0),
+        "dlmfd.refine.boundary_layer_cells",
+        b,
+        None,
+    )?;
     let w = &d.wall_contact;
     c.ensure(
         w.contact_time.is_finite() && w.contact_time >= 0.0,

@@ -88,6 +88,7 @@
 //! body, added inertia included, against the unsteady Stokes solution),
 //! `convergence` (a study's observed order and Richardson limit).
 
+pub mod boundary_layer;
 pub mod checkpoint;
 pub mod checks;
 pub mod constraint;
@@ -114,6 +115,7 @@ pub mod target;
 pub mod trajectory;
 pub mod uzawa;
 
+pub use boundary_layer::BoundaryLayer;
 pub use coupling::DlmfdStats;
 pub use error::DlmfdError;
 pub use forces::ForceRecord;

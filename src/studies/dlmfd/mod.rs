@@ -13,7 +13,11 @@
 //! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
 //! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
 //! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box;
-//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`), and
+//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`),
+//! `-blK` after N puts the surface at K cells across the boundary layer
+//! d Re^(-1/2) over a floor of N cells/D that the wake keeps
+//! (`dlmfd.refine.boundary_layer_cells`, `dlmfd::BoundaryLayer`; gated as a run
+//! at its surface's cells/D), and
 //! `-faces` at the end of any sphere name holds the MAC faces inside the sphere
 //! at its rigid velocity (`DlmfdParams::rigid_faces`; off in the other names, so
 //! their records stay those of the runs made before the option).
@@ -75,6 +79,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re20-wide-32", "DLM/FD fixed sphere, Re 20, 32 cells per D, the study's wide box: C_D within 2 % of Clift (2.715)"),
     ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
+    ("sphere-re100-wide-16-bl2", "DLM/FD fixed sphere, Re 100, the study's wide box, the surface by the boundary-layer rule (dlmfd.refine.boundary_layer_cells = 2: 2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (1.087), the gate of a 32 cells per D surface"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
     ("sphere-re250-wide-8", "DLM/FD fixed sphere, Re 250, 8 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
     ("sphere-re250-wide-16", "DLM/FD fixed sphere, Re 250, 16 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
@@ -146,6 +151,10 @@ pub fn is_case(name: &str) -> bool {
     let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
     let name = match name.strip_suffix("-faces") {
         Some(b) if b.starts_with("sphere-re") => b,
+        _ => name,
+    };
+    let name = match name.rsplit_once("-bl") {
+        Some((b, k)) if b.starts_with("sphere-re") && number(k) => b,
         _ => name,
     };
     let base = match name.rsplit_once("-wake") {

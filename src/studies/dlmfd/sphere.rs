@@ -119,6 +119,8 @@ pub struct SphereRun {
     pub domain: SphereBox,
     pub re: Real,
     pub cells_per_d: u32,
+    /// cells across the boundary layer (`dlmfd.refine.boundary_layer_cells`; 0: off)
+    pub boundary_layer_cells: u32,
     /// the stream U and the sphere diameter D of the setup
     pub u: Real,
     pub d: Real,
@@ -142,6 +144,18 @@ pub struct SphereRun {
 impl SphereRun {
     /// The case file of `re` (see the file header) at `cells_per_d` in `domain`.
     pub fn new(re: Real, cells_per_d: u32, domain: SphereBox) -> Result<SphereRun, crate::Error> {
+        SphereRun::with_layer(re, cells_per_d, 0, domain)
+    }
+
+    /// `new`, with `dlmfd.refine.boundary_layer_cells = layer` (0: off): the
+    /// surface at `layer` cells across d Re^(-1/2) (`dlmfd::BoundaryLayer`),
+    /// `cells_per_d` its floor and the wake's level.
+    pub fn with_layer(
+        re: Real,
+        cells_per_d: u32,
+        layer: u32,
+        domain: SphereBox,
+    ) -> Result<SphereRun, crate::Error> {
         if !(re > 0.0 && re <= 1500.0) {
             return Err(DlmfdError::Param {
                 what: "Reynolds number",
@@ -156,6 +170,7 @@ impl SphereRun {
         let setup = from_text(text, file, |case| {
             if let Some(d) = case.dlmfd.as_mut() {
                 d.refine.cells_per_diameter = cells_per_d;
+                d.refine.boundary_layer_cells = layer;
                 if let Some(p) = d.particles.first_mut() {
                     p.centre = centre;
                 }
@@ -171,6 +186,15 @@ impl SphereRun {
         let mut setup = setup;
         if own.is_none() {
             setup.flow.nu = u * d / re;
+            if layer > 0 {
+                // the boundary layer of this Re, not of the file's
+                return Err(DlmfdError::Param {
+                    what: "Reynolds number of a boundary-layer run",
+                    value: re,
+                    allowed: "one with a case file of its own (20, 100, 300, 500, 1000)",
+                }
+                .into());
+            }
         }
         if let Some(cells) = cv_cells_from_env()? {
             setup.params.control_volume_cells = cells;
@@ -191,6 +215,7 @@ impl SphereRun {
             domain,
             re,
             cells_per_d,
+            boundary_layer_cells: layer,
             u,
             d,
             steady: 2e-4,
@@ -385,6 +410,10 @@ impl SphereRun {
             0 => d,
             m => format!("{d}, wake {m} cells/D"),
         };
+        let d = match self.boundary_layer_cells {
+            0 => d,
+            n => format!("{d}, boundary layer {n} cells"),
+        };
         // absent when off, so the records of runs before the option still match
         if self.setup.params.rigid_faces {
             format!("{d}, rigid faces")
@@ -398,6 +427,14 @@ impl SphereRun {
     /// keep their levels): at 32–64 cells/D most cells would otherwise be wake
     /// cells at the surface level (Re 300, 32 cells/D: 62 % of 408k).
     pub fn cap_wake(&mut self, cells: u32) -> Result<(), crate::Error> {
+        if self.boundary_layer_cells > 0 {
+            return Err(DlmfdError::Param {
+                what: "wake cells per diameter (-wakeM) with a boundary-layer surface (-blN)",
+                value: cells as Real,
+                allowed: "none: the boundary-layer rule keeps the wake at the cells per diameter",
+            }
+            .into());
+        }
         if !(cells.is_power_of_two() && cells < self.cells_per_d) {
             return Err(DlmfdError::Param {
                 what: "wake cells per diameter (-wakeM)",

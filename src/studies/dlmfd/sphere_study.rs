@@ -36,6 +36,8 @@ pub struct SphereStudy {
     pub wide: bool,
     /// the wake cap of a one-resolution name (0: none)
     pub wake: u32,
+    /// `-blK` after N: K cells across the boundary layer, N the floor (0: off)
+    pub layer: u32,
     pub quick: bool,
 }
 
@@ -43,7 +45,7 @@ fn bad_name() -> DlmfdError {
     DlmfdError::Param {
         what: "validation case",
         value: Real::NAN,
-        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter); any of these may end in -faces (the MAC faces inside the sphere held rigid)",
+        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter) or -blK (K cells across the boundary layer d Re^-1/2, N the floor; Re 20, 100, 300, 500, 1000); any of these may end in -faces (the MAC faces inside the sphere held rigid)",
     }
 }
 
@@ -56,6 +58,14 @@ impl SphereStudy {
             None => (name, false),
         };
         let rest = base.strip_prefix("sphere-re").ok_or_else(bad)?;
+        // `-blK` last (one resolution only, no wake cap: the rule sets the wake)
+        let (rest, layer) = match rest.rsplit_once("-bl") {
+            Some((r, k)) => match k.parse::<u32>() {
+                Ok(k) if k > 0 && !r.contains("-wake") && r.contains('-') => (r, k),
+                _ => return Err(bad().into()),
+            },
+            None => (rest, 0),
+        };
         // the study runs in the wide box (Clift is unbounded flow), `-N` in the
         // Gerris deck's box (the side-by-side), `-wide-N` one resolution of the
         // study and `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`)
@@ -90,6 +100,7 @@ impl SphereStudy {
             single,
             wide,
             wake,
+            layer,
             quick,
         })
     }
@@ -156,7 +167,7 @@ impl SphereStudy {
         } else {
             SphereBox::Gerris
         };
-        let mut case = SphereRun::new(re, n, sphere_box)?;
+        let mut case = SphereRun::with_layer(re, n, self.layer, sphere_box)?;
         if self.wake_of(n) > 0 {
             case.cap_wake(self.wake_of(n))?;
         }
@@ -217,6 +228,13 @@ pub fn validate(
     let last = resolutions.len() - 1;
     for (i, &n) in resolutions.iter().enumerate() {
         let case = study.case(n)?;
+        // a boundary-layer run: the gate of its surface's cells per D
+        let surface = (case.d / case.setup.domain.cell_size(case.setup.refine.max_level)).round();
+        let gate = match study.layer {
+            0 => gate,
+            _ if surface >= 32.0 => gate.min(0.02),
+            _ => gate,
+        };
         let chained = study.chained(ck, &resolutions, i);
         let r = run_sphere(comm, &case, chained.as_ref().or(ck), &study.file_of(n))?;
         let point = |value: Real| Point {
@@ -237,7 +255,11 @@ pub fn validate(
             },
             st_reported: i == last,
         };
-        figures.extend(run_figures(&format!("{name} {n} cells/D"), re, &r, &gates));
+        let tag = match study.layer {
+            0 => format!("{name} {n} cells/D"),
+            k => format!("{name} {n} cells/D, surface {surface} ({k} across d Re^-1/2)"),
+        };
+        figures.extend(run_figures(&tag, re, &r, &gates));
         if let (Some(dir), true) = (out, comm.is_root()) {
             write_csv(&dir.join(format!("{name}-{n}.csv")), &r)?;
         }
