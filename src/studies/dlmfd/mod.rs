@@ -80,6 +80,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16-bl2", "DLM/FD fixed sphere, Re 100, the study's wide box, the surface by the boundary-layer rule (dlmfd.refine.boundary_layer_cells = 2: 2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (1.087), the gate of a 32 cells per D surface"),
+    ("sphere-re200-wide-16-bl2", "DLM/FD fixed sphere, Re 200 (the drag curve's: the Re 20 file, nu = U D / 200), the study's wide box, the boundary-layer rule (2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (0.776), the gate of a 32 cells per D surface"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
     ("sphere-re250-wide-8", "DLM/FD fixed sphere, Re 250, 8 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
     ("sphere-re250-wide-16", "DLM/FD fixed sphere, Re 250, 16 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
@@ -149,6 +150,10 @@ pub const CASES: &[(&str, &str)] = &[
 /// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
 pub fn is_case(name: &str) -> bool {
     let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
+    let listed = |n: &str| CASES.iter().any(|c| c.0 == n);
+    if listed(name) || name.strip_suffix("-faces").is_some_and(listed) {
+        return true;
+    }
     let name = match name.strip_suffix("-faces") {
         Some(b) if b.starts_with("sphere-re") => b,
         _ => name,

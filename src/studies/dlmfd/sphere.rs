@@ -165,9 +165,13 @@ impl SphereRun {
             .into());
         }
         let own = CASE_FILES.iter().find(|c| c.0 == re);
-        let (_, file, text) = own.copied().unwrap_or(CASE_FILES[0]);
+        let (file_re, file, text) = own.copied().unwrap_or(CASE_FILES[0]);
         let (roots, origin, centre) = domain.layout();
         let setup = from_text(text, file, |case| {
+            if let (Some(f), true) = (case.flow.as_mut(), layer > 0 && own.is_none()) {
+                // the boundary layer of this Re: ν = U d / Re before the mesh is set
+                f.nu *= file_re / re;
+            }
             if let Some(d) = case.dlmfd.as_mut() {
                 d.refine.cells_per_diameter = cells_per_d;
                 d.refine.boundary_layer_cells = layer;
@@ -186,15 +190,6 @@ impl SphereRun {
         let mut setup = setup;
         if own.is_none() {
             setup.flow.nu = u * d / re;
-            if layer > 0 {
-                // the boundary layer of this Re, not of the file's
-                return Err(DlmfdError::Param {
-                    what: "Reynolds number of a boundary-layer run",
-                    value: re,
-                    allowed: "one with a case file of its own (20, 100, 300, 500, 1000)",
-                }
-                .into());
-            }
         }
         if let Some(cells) = cv_cells_from_env()? {
             setup.params.control_volume_cells = cells;
