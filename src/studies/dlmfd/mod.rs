@@ -81,6 +81,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16-bl2", "DLM/FD fixed sphere, Re 100, the study's wide box, the surface by the boundary-layer rule (dlmfd.refine.boundary_layer_cells = 2: 2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (1.087), the gate of a 32 cells per D surface"),
     ("sphere-re200-wide-16-bl2", "DLM/FD fixed sphere, Re 200 (the drag curve's: the Re 20 file, nu = U D / 200), the study's wide box, the boundary-layer rule (2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (0.776), the gate of a 32 cells per D surface"),
+    ("sphere-re200-wide-32", "DLM/FD fixed sphere, Re 200 (the drag curve's: the Re 20 file, nu = U D / 200), 32 cells per D, the study's wide box: C_D within 2 % of Clift (0.776)"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
     ("sphere-re250-wide-8", "DLM/FD fixed sphere, Re 250, 8 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
     ("sphere-re250-wide-16", "DLM/FD fixed sphere, Re 250, 16 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
@@ -147,7 +148,8 @@ pub const CASES: &[(&str, &str)] = &[
 
 /// Whether `name` is a DLM/FD validation: one of `CASES`, or one resolution of a
 /// fixed-sphere study of `CASES` at any N, `sphere-reRE[-wide]-N[-wakeM]` (N and M
-/// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
+/// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`), or
+/// a listed one-resolution name with `-wakeM` or `-blK` after it.
 pub fn is_case(name: &str) -> bool {
     let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
     let listed = |n: &str| CASES.iter().any(|c| c.0 == n);
@@ -179,6 +181,7 @@ pub fn is_case(name: &str) -> bool {
         ["8", "16", "32"].contains(&r)
     });
     CASES.iter().any(|c| c.0 == name)
+        || listed(base)
         || study.is_some_and(is_study)
         || name.starts_with("bouncing-sphere-st")
         || wall

@@ -45,7 +45,7 @@ fn bad_name() -> DlmfdError {
     DlmfdError::Param {
         what: "validation case",
         value: Real::NAN,
-        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter) or -blK (K cells across the boundary layer d Re^-1/2, N the floor; also at Re 200); any of these may end in -faces (the MAC faces inside the sphere held rigid)",
+        allowed: "sphere-re20, sphere-re100, sphere-re250, sphere-re300, sphere-re500, sphere-re1000, or one resolution as sphere-reRE-N (Gerris box) or sphere-reRE-wide-N (the study's box), N cells per diameter, optionally -wakeM (the wake at M cells per diameter) or -blK (K cells across the boundary layer d Re^-1/2, N the floor); sphere-re200-wide-N one run at the drag curve's Re 200; any of these may end in -faces (the MAC faces inside the sphere held rigid)",
     }
 }
 
@@ -91,8 +91,8 @@ impl SphereStudy {
             "500" => 500.0,
             "1000" => 1000.0,
             // the drag curve's Re 200 (the Re 20 file, ν = U D / 200), one
-            // boundary-layer run only
-            "200" if layer > 0 && single.is_some() => 200.0,
+            // run only (`sphere-re200-wide-32`, `-wide-16-bl2`)
+            "200" if single.is_some() => 200.0,
             _ => return Err(bad().into()),
         };
         Ok(SphereStudy {
