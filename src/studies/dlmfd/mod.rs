@@ -181,7 +181,7 @@ pub fn is_case(name: &str) -> bool {
         ["8", "16", "32"].contains(&r)
     });
     CASES.iter().any(|c| c.0 == name)
-        || listed(base)
+        || (listed(base) && base.rsplit_once('-').is_some_and(|(_, n)| number(n)))
         || study.is_some_and(is_study)
         || name.starts_with("bouncing-sphere-st")
         || wall
@@ -533,6 +533,9 @@ mod tests {
             "sphere-re1000-wide-128-wake32",
             "sphere-re100-16-wake8",
             "sphere-re300",
+            "sphere-re100-wide-16-bl2",
+            "sphere-re200-wide-16-bl2",
+            "sphere-re200-wide-32-wake16",
             "ten-cate-e1-24",
         ] {
             assert!(is_case(ok), "{ok}");
@@ -542,6 +545,8 @@ mod tests {
             "sphere-re300-wide-",
             "sphere-re300-wide-64-wake",
             "sphere-re400-wide-32",
+            "sphere-re200-wide-16",
+            "sphere-re200-wake16",
             "sphere-drag-curve-32",
             "ten-cate-e1-48",
         ] {
