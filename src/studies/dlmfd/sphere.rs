@@ -31,6 +31,10 @@
 //! resolution and, for `Gerris`, the deck's roots, origin and sphere centre; Re
 //! values without a file of their own (the drag curve's 10, 50, 200) take the
 //! Re 20 file with ν = U D / Re. `t_end` is the file's `flow.end_time`.
+//! `SphereRun::with_layer` sets `dlmfd.refine.boundary_layer_cells` too (the
+//! surface from the boundary layer d Re^(-1/2), `dlmfd::BoundaryLayer`); for a
+//! Re without a file of its own it sets ν = U D / Re before the mesh is built,
+//! so that the layer is that of the asked Re.
 //!
 //! `run_checkpointed` writes checkpoints on a schedule and resumes from them
 //! (`session`), the C_D and lift histories stored with them: a resumed run stops
