@@ -13,7 +13,11 @@
 //! unbounded flow); `--quick` keeps the Gerris deck's smaller box. `sphere-reRE-N`
 //! runs one resolution in the Gerris box (the side-by-side uses N = 16 and 32; gate
 //! 3 % below 32 cells/D, 2 % from 32), `sphere-reRE-wide-N` one in the wide box;
-//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`), and
+//! `-wakeM` after N caps the wake at M cells/D (`SphereRun::cap_wake`),
+//! `-blK` after N puts the surface at K cells across the boundary layer
+//! d Re^(-1/2) over a floor of N cells/D that the wake keeps
+//! (`dlmfd.refine.boundary_layer_cells`, `dlmfd::BoundaryLayer`; gated as a run
+//! at its surface's cells/D), and
 //! `-faces` at the end of any sphere name holds the MAC faces inside the sphere
 //! at its rigid velocity (`DlmfdParams::rigid_faces`; off in the other names, so
 //! their records stay those of the runs made before the option).
@@ -75,6 +79,9 @@ pub const CASES: &[(&str, &str)] = &[
     ("sphere-re20-wide-32", "DLM/FD fixed sphere, Re 20, 32 cells per D, the study's wide box: C_D within 2 % of Clift (2.715)"),
     ("sphere-re100-wide-8", "DLM/FD fixed sphere, Re 100, 8 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
     ("sphere-re100-wide-16", "DLM/FD fixed sphere, Re 100, 16 cells per D, the study's wide box: C_D within 3 % of Clift (1.087)"),
+    ("sphere-re100-wide-16-bl2", "DLM/FD fixed sphere, Re 100, the study's wide box, the surface by the boundary-layer rule (dlmfd.refine.boundary_layer_cells = 2: 2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (1.087), the gate of a 32 cells per D surface"),
+    ("sphere-re200-wide-16-bl2", "DLM/FD fixed sphere, Re 200 (the drag curve's: the Re 20 file, nu = U D / 200), the study's wide box, the boundary-layer rule (2 cells across d Re^-1/2, i.e. 32 cells per D, the shell 2 d Re^-1/2 wide) over a 16 cells per D floor that the wake keeps: C_D within 2 % of Clift (0.776), the gate of a 32 cells per D surface"),
+    ("sphere-re200-wide-32", "DLM/FD fixed sphere, Re 200 (the drag curve's: the Re 20 file, nu = U D / 200), 32 cells per D, the study's wide box: C_D within 2 % of Clift (0.776)"),
     ("sphere-re100-wide-32", "DLM/FD fixed sphere, Re 100, 32 cells per D, the study's wide box: C_D within 2 % of Clift (1.087)"),
     ("sphere-re250-wide-8", "DLM/FD fixed sphere, Re 250, 8 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
     ("sphere-re250-wide-16", "DLM/FD fixed sphere, Re 250, 16 cells per D, the study's wide box (steady oblique wake: C_D against Clift and the lift C_L, reported; reported)"),
@@ -141,11 +148,20 @@ pub const CASES: &[(&str, &str)] = &[
 
 /// Whether `name` is a DLM/FD validation: one of `CASES`, or one resolution of a
 /// fixed-sphere study of `CASES` at any N, `sphere-reRE[-wide]-N[-wakeM]` (N and M
-/// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`).
+/// checked by the run: `SurfaceRefine::for_diameter`, `SphereRun::cap_wake`), or
+/// a listed one-resolution name with `-wakeM` or `-blK` after it.
 pub fn is_case(name: &str) -> bool {
     let number = |s: &str| !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit());
+    let listed = |n: &str| CASES.iter().any(|c| c.0 == n);
+    if listed(name) || name.strip_suffix("-faces").is_some_and(listed) {
+        return true;
+    }
     let name = match name.strip_suffix("-faces") {
         Some(b) if b.starts_with("sphere-re") => b,
+        _ => name,
+    };
+    let name = match name.rsplit_once("-bl") {
+        Some((b, k)) if b.starts_with("sphere-re") && number(k) => b,
         _ => name,
     };
     let base = match name.rsplit_once("-wake") {
@@ -165,6 +181,7 @@ pub fn is_case(name: &str) -> bool {
         ["8", "16", "32"].contains(&r)
     });
     CASES.iter().any(|c| c.0 == name)
+        || (listed(base) && base.rsplit_once('-').is_some_and(|(_, n)| number(n)))
         || study.is_some_and(is_study)
         || name.starts_with("bouncing-sphere-st")
         || wall
@@ -516,6 +533,9 @@ mod tests {
             "sphere-re1000-wide-128-wake32",
             "sphere-re100-16-wake8",
             "sphere-re300",
+            "sphere-re100-wide-16-bl2",
+            "sphere-re200-wide-16-bl2",
+            "sphere-re200-wide-32-wake16",
             "ten-cate-e1-24",
         ] {
             assert!(is_case(ok), "{ok}");
@@ -525,6 +545,8 @@ mod tests {
             "sphere-re300-wide-",
             "sphere-re300-wide-64-wake",
             "sphere-re400-wide-32",
+            "sphere-re200-wide-16",
+            "sphere-re200-wake16",
             "sphere-drag-curve-32",
             "ten-cate-e1-48",
         ] {

@@ -31,6 +31,10 @@
 //! resolution and, for `Gerris`, the deck's roots, origin and sphere centre; Re
 //! values without a file of their own (the drag curve's 10, 50, 200) take the
 //! Re 20 file with ν = U D / Re. `t_end` is the file's `flow.end_time`.
+//! `SphereRun::with_layer` sets `dlmfd.refine.boundary_layer_cells` too (the
+//! surface from the boundary layer d Re^(-1/2), `dlmfd::BoundaryLayer`); for a
+//! Re without a file of its own it sets ν = U D / Re before the mesh is built,
+//! so that the layer is that of the asked Re.
 //!
 //! `run_checkpointed` writes checkpoints on a schedule and resumes from them
 //! (`session`), the C_D and lift histories stored with them: a resumed run stops
@@ -119,6 +123,8 @@ pub struct SphereRun {
     pub domain: SphereBox,
     pub re: Real,
     pub cells_per_d: u32,
+    /// cells across the boundary layer (`dlmfd.refine.boundary_layer_cells`; 0: off)
+    pub boundary_layer_cells: u32,
     /// the stream U and the sphere diameter D of the setup
     pub u: Real,
     pub d: Real,
@@ -142,6 +148,18 @@ pub struct SphereRun {
 impl SphereRun {
     /// The case file of `re` (see the file header) at `cells_per_d` in `domain`.
     pub fn new(re: Real, cells_per_d: u32, domain: SphereBox) -> Result<SphereRun, crate::Error> {
+        SphereRun::with_layer(re, cells_per_d, 0, domain)
+    }
+
+    /// `new`, with `dlmfd.refine.boundary_layer_cells = layer` (0: off): the
+    /// surface at `layer` cells across d Re^(-1/2) (`dlmfd::BoundaryLayer`),
+    /// `cells_per_d` its floor and the wake's level.
+    pub fn with_layer(
+        re: Real,
+        cells_per_d: u32,
+        layer: u32,
+        domain: SphereBox,
+    ) -> Result<SphereRun, crate::Error> {
         if !(re > 0.0 && re <= 1500.0) {
             return Err(DlmfdError::Param {
                 what: "Reynolds number",
@@ -151,11 +169,16 @@ impl SphereRun {
             .into());
         }
         let own = CASE_FILES.iter().find(|c| c.0 == re);
-        let (_, file, text) = own.copied().unwrap_or(CASE_FILES[0]);
+        let (file_re, file, text) = own.copied().unwrap_or(CASE_FILES[0]);
         let (roots, origin, centre) = domain.layout();
         let setup = from_text(text, file, |case| {
+            if let (Some(f), true) = (case.flow.as_mut(), layer > 0 && own.is_none()) {
+                // the boundary layer of this Re: ν = U d / Re before the mesh is set
+                f.nu *= file_re / re;
+            }
             if let Some(d) = case.dlmfd.as_mut() {
                 d.refine.cells_per_diameter = cells_per_d;
+                d.refine.boundary_layer_cells = layer;
                 if let Some(p) = d.particles.first_mut() {
                     p.centre = centre;
                 }
@@ -191,6 +214,7 @@ impl SphereRun {
             domain,
             re,
             cells_per_d,
+            boundary_layer_cells: layer,
             u,
             d,
             steady: 2e-4,
@@ -385,6 +409,10 @@ impl SphereRun {
             0 => d,
             m => format!("{d}, wake {m} cells/D"),
         };
+        let d = match self.boundary_layer_cells {
+            0 => d,
+            n => format!("{d}, boundary layer {n} cells"),
+        };
         // absent when off, so the records of runs before the option still match
         if self.setup.params.rigid_faces {
             format!("{d}, rigid faces")
@@ -398,6 +426,14 @@ impl SphereRun {
     /// keep their levels): at 32–64 cells/D most cells would otherwise be wake
     /// cells at the surface level (Re 300, 32 cells/D: 62 % of 408k).
     pub fn cap_wake(&mut self, cells: u32) -> Result<(), crate::Error> {
+        if self.boundary_layer_cells > 0 {
+            return Err(DlmfdError::Param {
+                what: "wake cells per diameter (-wakeM) with a boundary-layer surface (-blN)",
+                value: cells as Real,
+                allowed: "none: the boundary-layer rule keeps the wake at the cells per diameter",
+            }
+            .into());
+        }
         if !(cells.is_power_of_two() && cells < self.cells_per_d) {
             return Err(DlmfdError::Param {
                 what: "wake cells per diameter (-wakeM)",
