@@ -27,6 +27,22 @@ pub(super) const SPARSE: u32 = 1 << 31;
 pub(super) const ISOTROPIC: u32 = 1 << 30;
 pub(super) const SAME_CELL: u8 = u8::MAX;
 
+/// A level's rows by kind: the cost of a sweep is about one gather per entry.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Rows {
+    /// six same-level neighbours, one coefficient
+    pub isotropic: usize,
+    /// six same-level neighbours or sides, six coefficients
+    pub regular: usize,
+    /// rows at level jumps (and second-order walls): sparse, with their entries
+    pub sparse: usize,
+    pub sparse_entries: usize,
+    /// rows that read their own colour, updated from the half-sweep's start
+    pub deferred: usize,
+    /// distinct coefficient sets kept for all of them
+    pub distinct_coefficients: usize,
+}
+
 /// One level of the hierarchy, in local indices (owned cells first, then ghosts).
 pub struct Level {
     pub(super) layout: Layout,
@@ -99,8 +115,8 @@ impl Level {
     }
 
     /// The rows of this level by kind.
-    pub fn row_counts(&self) -> super::Rows {
-        let mut out = super::Rows {
+    pub fn row_counts(&self) -> Rows {
+        let mut out = Rows {
             deferred: self.deferred[0].len() + self.deferred[1].len(),
             sparse: self.irr_off.len() - 1,
             sparse_entries: self.irr_col.len(),

@@ -11,7 +11,7 @@ mod cycle;
 mod hierarchy;
 pub mod stencil;
 
-pub use hierarchy::Level;
+pub use hierarchy::{Level, Rows};
 use math::{Real, Vec3, FACES};
 use octree::Tree;
 use parallel::{reduce, Comm, Partition};
@@ -87,22 +87,6 @@ impl Stats {
             / self.factors.len() as Real;
         (-s).exp()
     }
-}
-
-/// A level's rows by kind: the cost of a sweep is about one gather per entry.
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
-pub struct Rows {
-    /// six same-level neighbours, one coefficient
-    pub isotropic: usize,
-    /// six same-level neighbours or sides, six coefficients
-    pub regular: usize,
-    /// rows at level jumps (and second-order walls): sparse, with their entries
-    pub sparse: usize,
-    pub sparse_entries: usize,
-    /// rows that read their own colour, updated from the half-sweep's start
-    pub deferred: usize,
-    /// distinct coefficient sets kept for all of them
-    pub distinct_coefficients: usize,
 }
 
 /// Why a solve failed.

@@ -166,6 +166,29 @@ impl Grains {
     }
 }
 
+/// What one variant measured: time series and window means.
+pub struct Variant {
+    pub label: &'static str,
+    /// (t, Δp/W, θ_x, θ_z, H/d)
+    pub series: Vec<[Real; 5]>,
+    pub dp: Real,
+    pub weight: Real,
+    pub height: Real,
+    pub eps_bed: Real,
+    pub theta_x: Real,
+    pub theta_z: Real,
+    pub u_in: Real,
+    pub nu: Real,
+    /// (z/d above the floor, ε̄) of the cell layers, window mean
+    pub profile: Vec<(Real, Real)>,
+    pub cells: usize,
+    pub grains: u64,
+    pub steps: u64,
+    pub sub_steps: u64,
+    pub max_volume_defect: Real,
+    pub wall_s: Real,
+}
+
 #[cfg(test)]
 mod tests {
     use super::wen_yu;

@@ -3,7 +3,7 @@
 //! window-mean ε(z) profiles, and Δp(t) over the buoyant weight per area with
 //! the level 1 it must reach (docs/validation.md §8).
 
-use super::fluidized_bed::Variant;
+use super::bed::Variant;
 use io::plot::{write_png, Curve, Plot};
 use math::Real;
 use std::path::Path;

@@ -26,6 +26,7 @@
 //! variants on one plot, ε(z) and Δp(t)/W. `--quick`: `GK + stochastic` to
 //! t = 0.5 s, the Δp gate over t ≥ 0.4 s.
 
+pub use super::bed::Variant;
 use super::bed::{self, Grains, Layers};
 use crate::studies::report::{Figure, Report};
 use math::Real;
@@ -43,29 +44,6 @@ const T_END: Real = 2.0;
 const SETTLED: Real = 0.5;
 const SOURCE_W: &str = "buoyant weight per area, docs/validation.md §8 (Kunii & Levenspiel 1991)";
 const SOURCE_RZ: &str = "Richardson & Zaki estimate, docs/validation.md §8 (reported)";
-
-/// What one variant measured: time series and window means.
-pub struct Variant {
-    pub label: &'static str,
-    /// (t, Δp/W, θ_x, θ_z, H/d)
-    pub series: Vec<[Real; 5]>,
-    pub dp: Real,
-    pub weight: Real,
-    pub height: Real,
-    pub eps_bed: Real,
-    pub theta_x: Real,
-    pub theta_z: Real,
-    pub u_in: Real,
-    pub nu: Real,
-    /// (z/d above the floor, ε̄) of the cell layers, window mean
-    pub profile: Vec<(Real, Real)>,
-    pub cells: usize,
-    pub grains: u64,
-    pub steps: u64,
-    pub sub_steps: u64,
-    pub max_volume_defect: Real,
-    pub wall_s: Real,
-}
 
 /// `text` with `from` replaced by `to` (which must be there once).
 fn edited(text: &str, from: &str, to: &str) -> Result<String, crate::Error> {

@@ -26,7 +26,10 @@
 //! on the lowest plateau, and Δp/W on the fluidized plateaus.
 //! `--out DIR`: the PNG of Δp against U, up and down, with W and Ergun's line.
 //! `--quick`: plateaus at 0.5, 1, 2 and down at 1, 0.5 of u_mf,WY, 0.3 s each,
-//! not gated.
+//! not gated. `min-fluidization-CLOSURE` runs the case with another closure
+//! (`twel.closure`), the same gate: u_mf follows the fixed bed's drag, which
+//! the closures put from 25 % below to 20 % above Ergun's at ε ≈ 0.4
+//! (`packed-bed`).
 
 use super::bed::{self, Grains, Layers};
 use super::packed_bed::ergun;
@@ -103,7 +106,15 @@ pub fn validate(
     out: Option<&Path>,
 ) -> Result<Report, crate::Error> {
     let start = Instant::now();
-    let case = crate::setup::parse(TEXT, FILE)?;
+    let text = match name.strip_prefix("min-fluidization-") {
+        Some(closure) => {
+            let from = "closure = \"esteghamatian_2017\"";
+            debug_assert_eq!(TEXT.matches(from).count(), 1);
+            TEXT.replacen(from, &format!("closure = \"{closure}\""), 1)
+        }
+        None => TEXT.to_string(),
+    };
+    let case = crate::setup::parse(&text, FILE)?;
     let (Some(f), Some(dc), Some(tc)) = (&case.flow, &case.dem, &case.twel) else {
         return Err(crate::Error::UnknownCase(format!(
             "{FILE}: a meso case with [flow], [dem] and [twel]"
