@@ -127,7 +127,8 @@ fn write(
         let what = what.to_string();
         move |err: hdf5::Error| format!("{what}: {err}")
     };
-    let file = hdf5::File::create(tmp).map_err(e("creating the file"))?;
+    // without HDF5's file lock, which a child forked meanwhile would inherit
+    let file = io::create_hdf5(tmp).map_err(e("creating the file"))?;
     let root = file
         .create_group("VTKHDF")
         .map_err(e("creating group VTKHDF"))?;

@@ -14,6 +14,7 @@ pub mod plot;
 mod series;
 mod vtkhdf;
 
+pub use atomic::create_hdf5;
 pub use atomic::tmp_path;
 pub use atomic::write_bytes;
 pub use checkpoint::{Checkpoint, CHECKPOINT_FORMAT_VERSION};
