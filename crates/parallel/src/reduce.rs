@@ -42,6 +42,40 @@ where
     total as f64 / scale
 }
 
+/// Order-independent sums into `n_bins` bins: value `f(i)` of item `i` (over
+/// `0..n` on this rank) added to bin `bin(i)` (< `n_bins`), every rank getting
+/// every bin's total. One grid for all bins (2⁻⁹⁰ of the global maximum), the
+/// integers summed exactly, as `sum_by`: any order, any partition, the same bits.
+pub fn binned_sums<B, F>(comm: &Comm, n_bins: usize, n: usize, bin: B, f: F) -> Vec<f64>
+where
+    B: Fn(usize) -> usize,
+    F: Fn(usize) -> f64,
+{
+    let local_max = (0..n).map(|i| f(i).abs()).fold(0.0, f64::max);
+    let max = comm.max_f64(local_max);
+    if !max.is_finite() {
+        return vec![f64::NAN; n_bins];
+    }
+    if max == 0.0 {
+        return vec![0.0; n_bins];
+    }
+    let scale = 2f64.powi(FRACTION_BITS - exponent(max));
+    let mut local = vec![0i128; n_bins];
+    for i in 0..n {
+        local[bin(i)] += (f(i) * scale).round() as i128;
+    }
+    let words: Vec<u64> = local
+        .iter()
+        .flat_map(|&v| [v as u64, (v >> 64) as u64])
+        .collect();
+    let parts = comm.allgatherv(&words);
+    let mut total = vec![0i128; n_bins];
+    for (k, c) in parts.chunks(2).enumerate() {
+        total[k % n_bins] += (c[0] as i128 & 0xFFFF_FFFF_FFFF_FFFF) | ((c[1] as i64 as i128) << 64);
+    }
+    total.iter().map(|&t| t as f64 / scale).collect()
+}
+
 /// Sum of a slice, order independent across ranks and threads.
 pub fn sum(comm: &Comm, v: &[f64]) -> f64 {
     sum_by(comm, v.len(), |i| v[i])
@@ -99,6 +133,24 @@ mod tests {
         assert_eq!(sum(&c, &v).to_bits(), sum(&c, &w).to_bits());
         let naive: f64 = v.iter().sum();
         assert!((sum(&c, &v) - naive).abs() < 1e-9);
+    }
+
+    /// Exact: bins summed in any order give the same bits, and each bin's total
+    /// is its own values' sum.
+    #[test]
+    fn binned_sums_are_order_independent() {
+        let v: Vec<f64> = (0..1000)
+            .map(|i| ((i * 7919) % 1000) as f64 * 1e-3 - 0.37)
+            .collect();
+        let c = Comm::Serial;
+        let a = binned_sums(&c, 7, v.len(), |i| i % 7, |i| v[i]);
+        let n = v.len();
+        let b = binned_sums(&c, 7, n, |i| (n - 1 - i) % 7, |i| v[n - 1 - i]);
+        assert_eq!(a, b);
+        for k in 0..7 {
+            let naive: f64 = v.iter().skip(k).step_by(7).sum();
+            assert!((a[k] - naive).abs() < 1e-12);
+        }
     }
 
     #[test]

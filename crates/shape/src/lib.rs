@@ -9,7 +9,8 @@
 
 mod build;
 mod error;
+pub mod packing;
 pub mod spheroid;
 
 pub use build::{Part, Shape};
-pub use error::ShapeError;
+pub use error::{PackingError, ShapeError};

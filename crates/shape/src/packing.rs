@@ -1,0 +1,243 @@
+//! Random packings of equal spheres in a periodic box: the fixed random arrays
+//! of the particle-resolved drag studies (Hill, Koch & Ladd 2001; Tenneti, Garg
+//! & Subramaniam 2011) and the start of a free one.
+//!
+//! Random sequential addition jams near a solid fraction of 0.38 (Widom 1966),
+//! short of the dense arrays (up to φ ≈ 0.5) the drag studies need. The centres
+//! are therefore drawn uniformly and *inflated* while being shaken, a Monte
+//! Carlo form of the compression of Lubachevsky & Stillinger (1990): the hard
+//! diameter σ is the closest pair's distance under the minimum image (the
+//! centres start with σ small), a sweep moves every centre by a uniform
+//! displacement in a cube of half-width δ and keeps it only if no pair comes
+//! closer than σ, so that the closest distance never shrinks and, as the
+//! shaking separates the closest pairs, grows; σ is raised to it after each
+//! sweep, until σ = d + gap. Then `settle` more sweeps at that σ (Metropolis
+//! hard-sphere moves, Metropolis et al. 1953) forget the inflation. δ follows
+//! the acceptance towards one half.
+//!
+//! Every draw comes from one ChaCha stream seeded by `seed`, in sweep and
+//! centre order: the same parameters give the same bits on every machine.
+
+use super::error::PackingError;
+use math::{Real, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+/// What to pack.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PackingParams {
+    /// number of spheres
+    pub n: usize,
+    pub diameter: Real,
+    /// the periodic box's edges (its lower corner at the origin)
+    pub box_size: Vec3,
+    /// the smallest surface-to-surface distance between two spheres
+    pub gap: Real,
+    pub seed: u64,
+    /// Monte Carlo sweeps after the inflation
+    pub settle: usize,
+    /// sweeps the inflation may take before the packing is refused as jammed
+    pub max_sweeps: usize,
+}
+
+impl PackingParams {
+    /// The solid fraction n π d³ / (6 V).
+    pub fn solid_fraction(&self) -> Real {
+        let v: Real = self.box_size.iter().product();
+        self.n as Real * PI * self.diameter.powi(3) / 6.0 / v
+    }
+
+    fn check(&self) -> Result<(), PackingError> {
+        let bad = |key, value: Real, allowed| {
+            Err(PackingError::Param {
+                key,
+                value,
+                allowed,
+            })
+        };
+        if self.n == 0 {
+            return bad("n", 0.0, "at least one sphere");
+        }
+        if !(self.diameter.is_finite() && self.diameter > 0.0) {
+            return bad("diameter", self.diameter, "finite, > 0");
+        }
+        if !(self.gap.is_finite() && self.gap >= 0.0) {
+            return bad("gap", self.gap, "finite, >= 0");
+        }
+        let sigma = self.diameter + self.gap;
+        for &l in &self.box_size {
+            if !(l.is_finite() && l > 2.0 * sigma) {
+                return bad(
+                    "box_size",
+                    l,
+                    "finite, > 2 (diameter + gap): a sphere may not meet its own image",
+                );
+            }
+        }
+        // random close packing of equal spheres, φ ≈ 0.64 (Scott & Kilgour 1969),
+        // at the hard diameter d + gap
+        let phi_hard = self.solid_fraction() * (sigma / self.diameter).powi(3);
+        if phi_hard > 0.6 {
+            return bad(
+                "solid_fraction",
+                self.solid_fraction(),
+                "the spheres grown by the gap must stay below 0.6 (random close packing is 0.64)",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The squared distance from `a` to `b` under the minimum image of `l`.
+fn dist2(a: Vec3, b: Vec3, l: Vec3) -> Real {
+    (0..3)
+        .map(|k| {
+            let mut d = a[k] - b[k];
+            d -= l[k] * (d / l[k]).round();
+            d * d
+        })
+        .sum()
+}
+
+/// The closest distance from centre `i` (at `x`) to any other.
+fn closest_to(x: Vec3, i: usize, centres: &[Vec3], l: Vec3) -> Real {
+    centres
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != i)
+        .map(|(_, &c)| dist2(x, c, l))
+        .fold(Real::INFINITY, Real::min)
+        .sqrt()
+}
+
+fn closest_pair(centres: &[Vec3], l: Vec3) -> Real {
+    (0..centres.len())
+        .map(|i| closest_to(centres[i], i, centres, l))
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// One sweep at hard diameter `sigma`: the fraction of moves kept.
+fn sweep(centres: &mut [Vec3], sigma: Real, delta: Real, l: Vec3, rng: &mut ChaCha8Rng) -> Real {
+    let mut kept = 0usize;
+    for i in 0..centres.len() {
+        let trial: Vec3 = std::array::from_fn(|k| {
+            let x = centres[i][k] + rng.random_range(-delta..delta);
+            x.rem_euclid(l[k])
+        });
+        if closest_to(trial, i, centres, l) >= sigma {
+            centres[i] = trial;
+            kept += 1;
+        }
+    }
+    kept as Real / centres.len() as Real
+}
+
+/// The centres of `p.n` spheres, no two surfaces closer than `p.gap`.
+pub fn random_spheres(p: &PackingParams) -> Result<Vec<Vec3>, PackingError> {
+    p.check()?;
+    let l = p.box_size;
+    let target = p.diameter + p.gap;
+    let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+    let mut centres: Vec<Vec3> = (0..p.n)
+        .map(|_| std::array::from_fn(|k| rng.random_range(0.0..l[k])))
+        .collect();
+    if p.n == 1 {
+        return Ok(centres);
+    }
+    let mut sigma = closest_pair(&centres, l).min(target);
+    let mut delta = 0.25 * target;
+    let mut sweeps = 0;
+    let adapt =
+        |delta: Real, kept: Real| (delta * if kept > 0.5 { 1.1 } else { 0.9 }).min(0.5 * target);
+    while sigma < target {
+        if sweeps == p.max_sweeps {
+            return Err(PackingError::Jammed {
+                n: p.n,
+                diameter: p.diameter,
+                gap: p.gap,
+                fraction: p.solid_fraction(),
+                sweeps,
+                reached: sigma,
+            });
+        }
+        let kept = sweep(&mut centres, sigma, delta, l, &mut rng);
+        delta = adapt(delta, kept);
+        sigma = closest_pair(&centres, l).min(target);
+        sweeps += 1;
+    }
+    for _ in 0..p.settle {
+        let kept = sweep(&mut centres, target, delta, l, &mut rng);
+        delta = adapt(delta, kept);
+    }
+    Ok(centres)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(n: usize, l: Real, seed: u64) -> PackingParams {
+        PackingParams {
+            n,
+            diameter: 1.0,
+            box_size: [l; 3],
+            gap: 0.05,
+            seed,
+            settle: 50,
+            max_sweeps: 20_000,
+        }
+    }
+
+    /// Exact: every pair, under the minimum image, at least d + gap apart, and
+    /// every centre in the box; at φ = 0.5, beyond random sequential addition's
+    /// jamming limit 0.38 (Widom 1966).
+    #[test]
+    fn a_dense_packing_has_no_pair_closer_than_the_gap() {
+        // 61 spheres of d = 1 in a box of 4: φ = 61 π / 384 = 0.499
+        let p = params(61, 4.0, 3);
+        assert!((p.solid_fraction() - 0.499).abs() < 1e-3);
+        let c = random_spheres(&p).unwrap();
+        assert_eq!(c.len(), 61);
+        let closest = closest_pair(&c, p.box_size);
+        assert!(closest >= 1.05, "closest pair {closest}");
+        assert!(c.iter().flatten().all(|&x| (0.0..4.0).contains(&x)));
+    }
+
+    /// The same parameters give the same bits; another seed another packing.
+    #[test]
+    fn the_seed_decides_the_packing() {
+        let a = random_spheres(&params(20, 4.0, 1)).unwrap();
+        let b = random_spheres(&params(20, 4.0, 1)).unwrap();
+        let c = random_spheres(&params(20, 4.0, 2)).unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+    }
+
+    /// A packing past random close packing is refused before any sweep.
+    #[test]
+    fn too_dense_is_refused() {
+        let e = random_spheres(&params(80, 4.0, 1)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                PackingError::Param {
+                    key: "solid_fraction",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = random_spheres(&params(2, 2.0, 1)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                PackingError::Param {
+                    key: "box_size",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}
