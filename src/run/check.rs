@@ -38,7 +38,14 @@ impl std::fmt::Display for MeshSummary {
     }
 }
 
+/// A calibration case's is its first micro run's.
 pub fn mesh_summary(case: &Case) -> Result<MeshSummary, Error> {
+    if case.calibrate.is_some() {
+        let runs = crate::setup::calibrate::arrays(case, &case.output.name)?;
+        if let Some(first) = runs.first() {
+            return mesh_summary(&first.case);
+        }
+    }
     let tree = if case.dlmfd.is_some() {
         super::dlmfd::initial_tree(case, &case.output.name)?
     } else {

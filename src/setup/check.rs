@@ -22,7 +22,14 @@ pub fn check(c: &Checker, case: &Case) -> Result<(), CaseError> {
     if let Some(d) = case.dem.as_ref() {
         grains(c, d, case)?;
     }
-    if let Some(d) = case.dlmfd.as_ref() {
+    if case.calibrate.is_some() {
+        // each micro run's array, built and checked as its run will be
+        for run in super::calibrate::arrays(case, c.file)? {
+            if let Some(d) = run.case.dlmfd.as_ref() {
+                particles(c, d, &run.case)?;
+            }
+        }
+    } else if let Some(d) = case.dlmfd.as_ref() {
         particles(c, d, case)?;
     }
     if case.twel.is_some() {

@@ -135,7 +135,7 @@ pub fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseError> {
     if let Some(k) = &d.contacts {
         contacts(c, d, k)?;
     }
-    if d.particles.is_empty() {
+    if d.particles.is_empty() && case.calibrate.is_none() {
         return Err(c.error(
             c.index.line_of("dlmfd"),
             "dlmfd.particles",

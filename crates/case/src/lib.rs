@@ -12,6 +12,8 @@
 //! layers below need not check their input again. Unknown keys are errors (a typo must
 //! not silently fall back to a default).
 
+mod calibrate;
+pub mod calibrate_check;
 mod checker;
 mod dem;
 mod dem_check;
@@ -31,6 +33,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use calibrate::{CalibrateSpec, CalibrationRun, RUN_MOTIONS, UNRESOLVED_T};
 pub use checker::{list, real, Checker};
 pub use dem::{
     ContactSpec, DemSpec, GrainShape, InsertSpec, Model, Orientation, Placement,

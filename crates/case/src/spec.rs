@@ -40,6 +40,10 @@ pub struct Case {
     /// `[twel]`: the meso model, grains of `[dem]` in the fluid of `[flow]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub twel: Option<super::twel::TwelSpec>,
+    /// `[calibrate]`: the stochastic drag's calibration from random arrays of
+    /// the `[dlmfd]` coupling (`octograin calibrate`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibrate: Option<super::calibrate::CalibrateSpec>,
 }
 
 /// `[domain]`: a brick of root cubes.

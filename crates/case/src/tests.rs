@@ -312,6 +312,8 @@ const FULL_DLMFD: &str = include_str!("../../../tests/cases/good/dlmfd_every_key
 const FULL_CONTACTS: &str = include_str!("../../../tests/cases/good/dlmfd_contacts_every_key.toml");
 /// Every `[twel]` key written out (a good case too).
 const FULL_TWEL: &str = include_str!("../../../tests/cases/good/twel_every_key.toml");
+/// Every `[calibrate]` key written out (a good case too).
+const FULL_CALIBRATE: &str = include_str!("../../../tests/cases/good/calibrate_every_key.toml");
 
 #[test]
 fn every_schema_key_is_documented_and_every_documented_key_exists() {
@@ -324,6 +326,7 @@ fn every_schema_key_is_documented_and_every_documented_key_exists() {
         (FULL_DLMFD, "dlmfd.toml"),
         (FULL_CONTACTS, "contacts.toml"),
         (FULL_TWEL, "twel.toml"),
+        (FULL_CALIBRATE, "calibrate.toml"),
     ] {
         let value = toml::Value::try_from(parse(text, file).unwrap()).unwrap();
         collect_paths("", &value, &mut paths);

@@ -57,6 +57,9 @@ pub fn validate(case: &Case, index: &SpanIndex, file: &str) -> Result<(), CaseEr
             if let Some(d) = dl {
                 super::dlmfd_check::dlmfd(&c, d, case)?;
             }
+            if let Some(k) = &case.calibrate {
+                super::calibrate_check::calibrate(&c, k, case)?;
+            }
         }
         (None, None, Some(_)) => {
             return Err(CaseError::MissingKey {

@@ -1,0 +1,203 @@
+//! `[calibrate]` → the micro runs of a calibration: each `[[calibrate.runs]]`
+//! entry becomes the DLM/FD case it stands for, this file's `[domain]`,
+//! `[mesh]`, `[flow]` and `[dlmfd]` with
+//!
+//! - n = round(φ V / (π d³/6)) fixed spheres at a random packing of the
+//!   periodic box (`shape::packing`, the run's seed), no two surfaces closer
+//!   than `gap` d;
+//! - the body force f along x (the mean pressure gradient −∇p = ρ_f f) that
+//!   balances, per sphere, the closure's drag at the asked Re and ε = 1 − φ:
+//!   the fluid of the box pushes ρ_f f V / n on each sphere, of which
+//!   ρ_f f V_p is the mean pressure gradient's and the rest the drag,
+//!
+//!     ρ_f f (V/n − V_p) = F_d = 3π μ d F̂(Re, ε) s,   s = Re μ / (ρ_f d),
+//!
+//!   s the superficial slip (`twel::closure`'s normalisation). The run
+//!   measures the Re it reaches; the bins use the measured, filtered one.
+//!
+//! and the filter (`calibrate::filter`) and closure the samples are made with.
+
+use calibrate::filter::FilterParams;
+use case::{Case, CaseError, MotionSpec, ParticleShape, ParticleSpec};
+use math::Real;
+use shape::packing::{random_spheres, PackingParams};
+use std::f64::consts::PI;
+use twel::projection::{Kernel, ProjectionParams};
+use twel::DragLaw;
+
+/// Monte Carlo sweeps after a packing's inflation (`shape::packing`).
+pub const SETTLE_SWEEPS: usize = 200;
+/// Sweeps a packing's inflation may take.
+pub const MAX_SWEEPS: usize = 50_000;
+
+/// One micro run of a calibration.
+#[derive(Clone, Debug)]
+pub struct ArrayRun {
+    /// its place in `[[calibrate.runs]]`
+    pub index: usize,
+    pub n: usize,
+    /// the packing's own n π d³ / (6 V)
+    pub solid_fraction: Real,
+    pub re_target: Real,
+    pub seed: u64,
+    /// f along x (m/s²)
+    pub body_force: Real,
+    /// the DLM/FD case of the run
+    pub case: Case,
+}
+
+fn bad(file: &str, key: String, value: impl std::fmt::Display, allowed: String) -> CaseError {
+    CaseError::OutOfRange {
+        file: file.to_string(),
+        line: None,
+        key,
+        value: value.to_string(),
+        allowed,
+    }
+}
+
+/// The closure of `[calibrate]` (the case reader checked its name).
+pub fn closure(k: &case::CalibrateSpec) -> DragLaw {
+    DragLaw::ALL
+        .into_iter()
+        .find(|l| l.name() == k.closure)
+        .unwrap_or(DragLaw::Esteghamatian2017)
+}
+
+/// The filter of `[calibrate]` on `case`'s domain.
+pub fn filter(case: &Case, file: &str) -> Result<FilterParams, CaseError> {
+    let k = case
+        .calibrate
+        .as_ref()
+        .ok_or_else(|| CaseError::MissingKey {
+            file: file.to_string(),
+            line: None,
+            key: "calibrate".into(),
+            allowed: case::keys::allowed("calibrate").into(),
+        })?;
+    let level = case::calibrate_check::filter_level(case).ok_or_else(|| {
+        bad(
+            file,
+            "calibrate.filter_width".into(),
+            k.filter_width,
+            case::keys::allowed("calibrate.filter_width").into(),
+        )
+    })?;
+    let kernel = match k.kernel.as_str() {
+        "gaussian" => Kernel::Gaussian {
+            sigma: k.kernel_width,
+            steps: k.diffusion_steps as usize,
+        },
+        _ => Kernel::BoundingCube,
+    };
+    Ok(FilterParams {
+        level,
+        projection: ProjectionParams {
+            kernel,
+            diameter: k.diameter,
+            tolerance: 1e-10,
+        },
+        samples: 4,
+    })
+}
+
+/// The micro runs of the calibration case `case` (read by `setup::load`).
+pub fn arrays(case: &Case, file: &str) -> Result<Vec<ArrayRun>, CaseError> {
+    let Some(k) = case.calibrate.as_ref() else {
+        return Err(CaseError::MissingKey {
+            file: file.to_string(),
+            line: None,
+            key: "calibrate".into(),
+            allowed: case::keys::allowed("calibrate").into(),
+        });
+    };
+    let (Some(f), Some(dl)) = (&case.flow, &case.dlmfd) else {
+        return Err(CaseError::MissingKey {
+            file: file.to_string(),
+            line: None,
+            key: "dlmfd".into(),
+            allowed: case::keys::allowed("calibrate").into(),
+        });
+    };
+    let dom = &case.domain;
+    let lengths: [Real; 3] = std::array::from_fn(|a| dom.roots[a] as Real * dom.root_size);
+    let volume: Real = lengths.iter().product();
+    let d = k.diameter;
+    let vp = PI * d * d * d / 6.0;
+    let (rho, mu) = (dl.fluid_density, dl.fluid_density * f.nu);
+    let law = closure(k);
+    let mut runs = Vec::with_capacity(k.runs.len());
+    for (i, r) in k.runs.iter().enumerate() {
+        let at = |key: &str| format!("calibrate.runs[{i}].{key}");
+        let n = (r.solid_fraction * volume / vp).round() as usize;
+        if n == 0 {
+            return Err(bad(
+                file,
+                at("solid_fraction"),
+                r.solid_fraction,
+                format!(
+                    "at least one sphere of d = {d} in the box of volume {volume}: phi >= {}",
+                    0.5 * vp / volume
+                ),
+            ));
+        }
+        let seed = if r.seed == 0 { i as u64 + 1 } else { r.seed };
+        let packing = PackingParams {
+            n,
+            diameter: d,
+            box_size: lengths,
+            gap: k.gap * d,
+            seed,
+            settle: SETTLE_SWEEPS,
+            max_sweeps: MAX_SWEEPS,
+        };
+        let centres = random_spheres(&packing)
+            .map_err(|e| bad(file, at("solid_fraction"), r.solid_fraction, e.to_string()))?;
+        let phi = packing.solid_fraction();
+        let eps = 1.0 - phi;
+        let s = r.re * mu / (rho * d);
+        let drag = 3.0 * PI * mu * d * law.f_hat(r.re, eps) * s;
+        let body_force = drag / (rho * (volume / n as Real - vp));
+        let mut run_case = case.clone();
+        run_case.calibrate = None;
+        if let Some(rf) = run_case.flow.as_mut() {
+            rf.body_force = [body_force, 0.0, 0.0];
+        }
+        if let Some(rd) = run_case.dlmfd.as_mut() {
+            rd.particles = centres
+                .iter()
+                .map(|c| sphere(d, rho, std::array::from_fn(|a| dom.origin[a] + c[a])))
+                .collect();
+        }
+        runs.push(ArrayRun {
+            index: i,
+            n,
+            solid_fraction: phi,
+            re_target: r.re,
+            seed,
+            body_force,
+            case: run_case,
+        });
+    }
+    Ok(runs)
+}
+
+fn sphere(d: Real, density: Real, centre: math::Vec3) -> ParticleSpec {
+    ParticleSpec {
+        shape: ParticleShape::Sphere,
+        diameter: Some(d),
+        aspect_ratio: None,
+        edge: None,
+        vertices: None,
+        parts: None,
+        density,
+        centre,
+        orientation: [1.0, 0.0, 0.0, 0.0],
+        velocity: [0.0; 3],
+        omega: [0.0; 3],
+        motion: MotionSpec::Fixed,
+        amplitude: [0.0; 3],
+        angular_amplitude: [0.0; 3],
+        frequency: 0.0,
+    }
+}
