@@ -31,6 +31,9 @@ pub enum Error {
     Stopped(#[from] flow::checkpoint::RunError),
     #[error("{0}")]
     UnknownCase(String),
+    /// A calibration that cannot go on: the file, the key or the run, and why.
+    #[error("{0}")]
+    Calibration(String),
     #[error("unknown benchmark '{0}': allowed poisson, navier-stokes, dem")]
     UnknownBench(String),
     #[error("benchmark {0} has no case '{1}': allowed {2}")]

@@ -26,12 +26,31 @@
 //! (`twel::projection`), and the particles are all held by rank 0, whose reads
 //! every rank then receives.
 
-use super::error::FilterError;
 use math::{Real, Vec3};
 use octree::{Key, Tree};
 use parallel::{reduce, Comm, Partition};
 use std::f64::consts::PI;
 use twel::projection::{DiffusionStats, Mesh, Particles, Projection, ProjectionParams};
+
+/// Why a filter cannot be made.
+#[derive(Debug, thiserror::Error)]
+pub enum FilterError {
+    #[error("filter width {width} (level {level}) is finer than the micro tree's coarsest leaves (level {coarsest}): the tree carries root_size / 2^k for k in 0..={coarsest}, i.e. widths {allowed}")]
+    Width {
+        width: Real,
+        level: u8,
+        coarsest: u8,
+        allowed: String,
+    },
+    #[error(
+        "meso cell {cell} holds no fluid (every sub-sample inside a particle): a wider filter"
+    )]
+    NoFluid { cell: usize },
+    #[error("micro field of length {got}, expected {expected} (the owned leaves)")]
+    Length { got: usize, expected: usize },
+    #[error(transparent)]
+    Projection(#[from] twel::ProjectionError),
+}
 
 /// The micro flow on this rank: its tree, partition and velocity on the owned leaves.
 #[derive(Clone, Copy)]

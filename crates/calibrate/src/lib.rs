@@ -2,7 +2,6 @@
 //! Wachs 2017, §3, Fig. 4) from particle-resolved runs: the resolved fields
 //! filtered onto the meso grid, which is the micro tree coarsened (`filter`).
 
-mod error;
 pub mod filter;
 
-pub use error::FilterError;
+pub use filter::FilterError;

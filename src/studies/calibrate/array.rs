@@ -1,0 +1,251 @@
+//! One micro run of a calibration: a periodic random array of fixed spheres
+//! (`setup::calibrate`) driven by a uniform body force f along x, the mean
+//! pressure gradient, run to steady state, then seen by the meso model
+//! (`calibrate::filter`). Hill, Koch & Ladd (2001) and Tenneti, Garg &
+//! Subramaniam (2011) measure their drag laws on the same arrays.
+//!
+//! Steady: the superficial velocity U = (1/V) ∫ u_x dV (the spheres included,
+//! at rest) changed by less than `calibrate.steady` (relative) over the last
+//! tenth of the box's viscous time L²/ν, or `flow.end_time` came first (the
+//! record says which). At the end each sphere has its resolved force F (the
+//! multiplier sum: the drag and the mean pressure gradient's ρ_f f V_p), and
+//! the filtered ε_p and u_p.
+//!
+//! Checkpointed and resumed as every long study (`dlmfd::session`); a finished
+//! run leaves a record with its provenance, from which `calibrate` reports
+//! again, the same bits.
+
+use crate::setup::calibrate::ArrayRun;
+use crate::studies::dlmfd::record::{Histories, Recorded, Scalars};
+use crate::studies::dlmfd::session::{Checkpointing, Session};
+use crate::studies::report::FromRecord;
+use calibrate::filter::{filter, FilterParams, Micro, Spheres};
+use dlmfd::checkpoint::hex;
+use flow::Flow;
+use math::{Real, Vec3};
+use parallel::{reduce, Comm};
+use std::time::Instant;
+
+/// What one finished array gives.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ArrayResult {
+    pub n: u64,
+    pub solid_fraction: Real,
+    pub body_force: Real,
+    pub superficial_velocity: Real,
+    /// reached the steady test (1) or stopped at flow.end_time (0)
+    pub steady: u64,
+    pub cells: u64,
+    pub steps: u64,
+    pub t: Real,
+    pub wall_s: Real,
+    /// per sphere: centre, resolved force, ε_p, u_p
+    pub spheres: Vec<[Real; 10]>,
+    /// (t, U) every step
+    pub history: Vec<(Real, Real)>,
+    #[serde(skip)]
+    pub from_record: Option<FromRecord>,
+}
+
+impl Recorded for ArrayResult {
+    const STUDY: &'static str = "calibrate-array";
+
+    fn write(&self, s: &mut Scalars, h: &mut Histories) {
+        s.count("n", self.n);
+        s.real("solid_fraction", self.solid_fraction);
+        s.real("body_force", self.body_force);
+        s.real("superficial_velocity", self.superficial_velocity);
+        s.count("steady", self.steady);
+        s.count("cells", self.cells);
+        s.count("steps", self.steps);
+        s.real("t", self.t);
+        s.real("wall_s", self.wall_s);
+        h.put(
+            "spheres",
+            ["x", "y", "z", "fx", "fy", "fz", "eps", "ux", "uy", "uz"],
+            &self.spheres,
+        );
+        let history: Vec<[Real; 2]> = self.history.iter().map(|&(t, u)| [t, u]).collect();
+        h.put("history", ["t", "U"], &history);
+    }
+
+    fn read(s: &Scalars, h: &Histories) -> Result<ArrayResult, String> {
+        Ok(ArrayResult {
+            n: s.get_count("n")?,
+            solid_fraction: s.get_real("solid_fraction")?,
+            body_force: s.get_real("body_force")?,
+            superficial_velocity: s.get_real("superficial_velocity")?,
+            steady: s.get_count("steady")?,
+            cells: s.get_count("cells")?,
+            steps: s.get_count("steps")?,
+            t: s.get_real("t")?,
+            wall_s: s.get_real("wall_s")?,
+            spheres: h.get::<10>("spheres")?,
+            history: h
+                .get::<2>("history")?
+                .into_iter()
+                .map(|[t, u]| (t, u))
+                .collect(),
+            from_record: None,
+        })
+    }
+}
+
+/// What a checkpoint or record must be of: the array, its driving, the mesh,
+/// the stop rule and the filter.
+pub fn describe(run: &ArrayRun, steady: Real, f: &FilterParams) -> String {
+    let c = &run.case;
+    format!(
+        "calibration array {}: n {} phi {} seed {} re {} f {:e}, box {:?}x{}, levels {}..{}, nu {}, steady {}, filter level {} {:?} samples {}",
+        run.index,
+        run.n,
+        run.solid_fraction,
+        run.seed,
+        run.re_target,
+        run.body_force,
+        c.domain.roots,
+        c.domain.root_size,
+        c.mesh.level,
+        c.mesh.max_level,
+        c.flow.as_ref().map_or(0.0, |f| f.nu),
+        steady,
+        f.level,
+        f.projection.kernel,
+        f.samples
+    )
+}
+
+/// Run (or resume, or report from its record) the array `run`.
+pub fn run(
+    comm: &Comm,
+    run: &ArrayRun,
+    steady: Real,
+    fp: &FilterParams,
+    plan: Option<&Checkpointing>,
+) -> Result<ArrayResult, crate::Error> {
+    let t0 = Instant::now();
+    let file = format!("calibrate.runs[{}]", run.index);
+    let setup = crate::setup::dlmfd::build(&run.case, &file)?;
+    let stem = format!("calibrate-array-{}-seed{}", run.index, run.seed);
+    let mut session = Session::new(plan, &stem, describe(run, steady, fp));
+    if let Some((mut r, from)) = session.recorded::<ArrayResult>(comm)? {
+        r.from_record = Some(from);
+        return Ok(r);
+    }
+    let volume = setup.domain.volume();
+    let l = setup.domain.lengths()[0];
+    let window = 0.1 * l * l / setup.flow.nu;
+    let superficial = |flow: &Flow| {
+        let m = &flow.mesh;
+        reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i]) / volume
+    };
+    let mut history: Vec<(Real, Real)> = Vec::new();
+    let (mut wall_before, mut finished) = (0.0, false);
+    let (mut flow, mut dl) = match session.resume(comm, &setup)? {
+        Some(r) => {
+            let v = &r.driver;
+            history = session
+                .driver_words::<2>(v, "history")?
+                .into_iter()
+                .map(|[t, u]| (t, u))
+                .collect();
+            let [[wb]] = session.driver_words(v, "wall")?[..] else {
+                return Err(session.corrupt("wall").into());
+            };
+            wall_before = wb;
+            finished = v["finished"].as_bool() == Some(true);
+            if history.is_empty() {
+                return Err(session.corrupt("history").into());
+            }
+            (r.flow, r.dl)
+        }
+        None => setup.start(comm)?,
+    };
+    let driver = |history: &[(Real, Real)]| {
+        let flat: Vec<Real> = history.iter().flat_map(|&(t, u)| [t, u]).collect();
+        serde_json::json!({
+            "history": hex(&flat),
+            "wall": hex(&[wall_before + t0.elapsed().as_secs_f64()]),
+        })
+    };
+    let is_steady = |history: &[(Real, Real)]| {
+        let &(t, u) = history.last()?;
+        let back = history.iter().rev().find(|h| h.0 <= t - window)?;
+        (((u - back.1) / u).abs() < steady).then_some(())
+    };
+    if !finished {
+        loop {
+            dl.step(comm, &mut flow)?;
+            let u = superficial(&flow);
+            history.push((flow.t, u));
+            session.after_step(comm, &flow, &dl, || driver(&history))?;
+            if std::env::var_os("OCTOGRAIN_PROGRESS").is_some()
+                && comm.is_root()
+                && dl.steps % 50 == 0
+            {
+                eprintln!("array {} step {} t {:.4e} U {:.6e}", run.index, dl.steps, flow.t, u);
+            }
+            if flow.t >= setup.end_time || is_steady(&history).is_some() {
+                break;
+            }
+        }
+        session.finish(comm, &flow, &dl, driver(&history))?;
+    }
+    // the resolved force of each sphere at the last step
+    let last = dl.steps;
+    let mut force = vec![[0.0; 3]; setup.particles.len()];
+    for r in dl.series.iter().rev().take_while(|r| r.step == last) {
+        force[r.particle] = r.force;
+    }
+    let centre: Vec<Vec3> = dl.particles.iter().map(|p| p.centre).collect();
+    let diameter: Vec<Real> = dl.particles.iter().map(|p| 2.0 * p.radius).collect();
+    let n_own = flow.n_own();
+    let micro = Micro {
+        comm,
+        tree: &flow.tree,
+        part: &flow.part,
+        u: [
+            &flow.u[0][..n_own],
+            &flow.u[1][..n_own],
+            &flow.u[2][..n_own],
+        ],
+    };
+    let seen = filter(
+        &micro,
+        &Spheres {
+            centre: &centre,
+            diameter: &diameter,
+        },
+        fp,
+    )
+    .map_err(|e| crate::Error::Calibration(format!("{file}: {e}")))?;
+    let spheres = (0..centre.len())
+        .map(|p| {
+            let (c, f, u) = (centre[p], force[p], seen.u[p]);
+            [c[0], c[1], c[2], f[0], f[1], f[2], seen.eps[p], u[0], u[1], u[2]]
+        })
+        .collect();
+    let result = ArrayResult {
+        n: run.n as u64,
+        solid_fraction: run.solid_fraction,
+        body_force: run.body_force,
+        superficial_velocity: history.last().map_or(Real::NAN, |h| h.1),
+        steady: is_steady(&history).is_some() as u64,
+        cells: flow.tree.len() as u64,
+        steps: dl.steps,
+        t: flow.t,
+        wall_s: wall_before
+            + if finished {
+                0.0
+            } else {
+                t0.elapsed().as_secs_f64()
+            },
+        spheres,
+        history,
+        from_record: None,
+    };
+    if plan.is_some() && (!finished || !session.record_path().is_file()) {
+        session.save_record(comm, &result)?;
+    }
+    Ok(result)
+}
