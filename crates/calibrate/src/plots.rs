@@ -121,8 +121,15 @@ fn draw_autocorrelations(
     let dt = fit.dt;
     for (&b, area) in bins.iter().zip(root.split_evenly((r, c))) {
         let f = &fit.fits[b];
-        let tau_max = ((f.rho.len().max(2) - 1) as Real * dt).max(Real::MIN_POSITIVE);
-        let low = f.rho.iter().copied().fold(0.0, Real::min) - 0.05;
+        // out to 5 T where T is fitted (the decay, not the noise floor), else every lag
+        let mut tau_max = ((f.rho.len().max(2) - 1) as Real * dt).max(Real::MIN_POSITIVE);
+        if let Correlation::Resolved { t } = f.correlation {
+            if t > 0.0 {
+                tau_max = tau_max.min(5.0 * t).max(dt);
+            }
+        }
+        let shown = ((tau_max / dt.max(Real::MIN_POSITIVE)) as usize + 1).min(f.rho.len());
+        let low = f.rho[..shown].iter().copied().fold(0.0, Real::min) - 0.05;
         let caption = match f.correlation {
             Correlation::Resolved { t } => format!("{}  T={t:.3e}", title(fit, b)),
             Correlation::LowerBound { tau_max } => format!("{}  T>{tau_max:.3e}", title(fit, b)),
@@ -134,8 +141,15 @@ fn draw_autocorrelations(
             .x_label_area_size(28)
             .y_label_area_size(40)
             .build_cartesian_2d(0.0..tau_max, low..1.05)?;
-        chart.configure_mesh().x_desc("τ").y_desc("ρ(τ)").draw()?;
-        let pts = f.rho.iter().enumerate().map(|(k, &p)| (k as Real * dt, p));
+        chart
+            .configure_mesh()
+            .x_desc("τ  (dashed: exp(−τ/T), or the level e⁻¹)")
+            .y_desc("ρ(τ)")
+            .draw()?;
+        let pts = f.rho[..shown]
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| (k as Real * dt, p));
         chart.draw_series(LineSeries::new(pts, BLUE.stroke_width(2)))?;
         let n = 200;
         let grid = (0..=n).map(move |i| tau_max * i as Real / n as Real);
