@@ -13,6 +13,11 @@
 //! out: ρ(0) = 1 is the constraint, not data. Lag 1 always enters when ρ(1) > 0
 //! (then T < Δt/2 is still estimated from the one lag, −Δt/ln ρ(1), exact for an
 //! OU process sampled at Δt); ρ(1) ≤ 0 is T = 0, white noise at this sampling.
+//! For an exact OU process the lag-1 estimate alone is the efficient one (its
+//! error is about half this fit's on the test series of `tests/ou.rs`); the
+//! fit over the lags to e⁻² is chosen because filtered drag is not exactly OU:
+//! a smooth C′ has ρ flat near τ = 0, where lag 1 alone would give a T too long,
+//! and the slope over the whole decay is the time the meso model needs.
 //!
 //! *Not resolved*: when ρ stays above e⁻¹ over every lag available (at most the
 //! longest series, at most `max_lag`), the data hold τ < T only; a fit would
