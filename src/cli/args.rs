@@ -55,6 +55,30 @@ pub enum Command {
     },
     /// Print the case-file reference: every key, its default and allowed range.
     Keys,
+    /// Calibrate the meso model's stochastic drag from the random arrays of a
+    /// case's [calibrate] table: run them (or report them from their records),
+    /// filter them onto the meso cells, fit and write the table and its plots.
+    Calibrate {
+        /// The calibration case file (TOML, with [calibrate]).
+        case: PathBuf,
+        /// Where the table (calibration.toml) and the plots go.
+        #[arg(long, value_name = "DIR", default_value = "out/calibrate")]
+        out: PathBuf,
+        /// Keep each array's checkpoint and record in DIR, resume from it and
+        /// report a finished array from its record.
+        #[arg(long, value_name = "DIR")]
+        checkpoint: Option<PathBuf>,
+        /// With --checkpoint: write one after this many minutes of wall time (0: not by time).
+        #[arg(long, value_name = "MIN", default_value_t = 10.0)]
+        checkpoint_minutes: f64,
+        /// With --checkpoint: stop after this many steps of this session, with a
+        /// checkpoint (0: run to the end).
+        #[arg(long, value_name = "K", default_value_t = 0)]
+        stop_after_steps: u64,
+        /// Print the report as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a validation case against its published reference (`--list` names them).
     Validate {
         /// Which case (e.g. `dem-restitution`).

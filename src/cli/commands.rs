@@ -103,6 +103,48 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
             };
             validate(comm, name, json, quick, list, out.as_deref(), ck.as_ref())
         }
+        Command::Calibrate {
+            case,
+            out,
+            checkpoint,
+            checkpoint_minutes,
+            stop_after_steps,
+            json,
+        } => {
+            if checkpoint.is_none() && stop_after_steps > 0 {
+                return Err(BadInput("--stop-after-steps needs --checkpoint DIR".into()).into());
+            }
+            let plan = checkpoint.map(|dir| octograin::studies::dlmfd::session::Checkpointing {
+                dir,
+                minutes: checkpoint_minutes,
+                steps: 0,
+                stop_after: stop_after_steps,
+                from: None,
+                rerun_stale: false,
+            });
+            if let Some(p) = &plan {
+                p.check()?;
+            }
+            let r = octograin::studies::calibrate::run(comm, &case, &out, plan.as_ref())?;
+            let mut text = format!(
+                "{}: {} samples from {} arrays\n",
+                r.case,
+                r.samples,
+                r.runs.len()
+            );
+            text += &format!(
+                "table {}\nplots {}, {}\n\n{}",
+                r.table.display(),
+                r.histograms.display(),
+                r.autocorrelations.display(),
+                r.text
+            );
+            Report {
+                text,
+                json: serde_json::to_value(&r)?,
+            }
+            .print(comm, json)
+        }
         Command::Keys => {
             if comm.is_root() {
                 print!("{}", case::keys::markdown_table());

@@ -13,6 +13,7 @@
 //! particles' studies, one check type for the contacts'); where a result comes
 //! from (commit, solver code) in `provenance`.
 
+pub mod calibrate;
 pub mod dem;
 pub mod dlmfd;
 pub mod flow;

@@ -35,6 +35,9 @@ pub enum Correlation {
     LowerBound { tau_max: Real },
     /// nothing to correlate: no samples, or σ = 0
     Undefined,
+    /// one sample per series (fixed particles sampled once in steady flow): no
+    /// lag, so nothing is known of T; it needs series in time (free particles)
+    Unmeasured,
 }
 
 impl Correlation {
@@ -50,6 +53,9 @@ impl Correlation {
 pub fn fit(rho: &[Real], dt: Real) -> Correlation {
     if rho.is_empty() {
         return Correlation::Undefined;
+    }
+    if rho.len() == 1 {
+        return Correlation::Unmeasured;
     }
     let tau_max = (rho.len() - 1) as Real * dt;
     let lags = &rho[1..];
@@ -104,7 +110,8 @@ mod tests {
         );
         let slow: Vec<Real> = (0..20).map(|k| (-(k as Real) / 50.0).exp()).collect();
         assert_eq!(fit(&slow, 1.0), Correlation::LowerBound { tau_max: 19.0 });
-        assert_eq!(fit(&[1.0], 1.0), Correlation::LowerBound { tau_max: 0.0 });
+        // one sample per series: no lag, nothing known of T
+        assert_eq!(fit(&[1.0], 1.0), Correlation::Unmeasured);
         assert_eq!(fit(&[], 1.0), Correlation::Undefined);
         // white noise at this sampling
         assert_eq!(

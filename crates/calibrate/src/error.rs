@@ -70,6 +70,18 @@ pub enum Error {
         eps_hi: Real,
         tau_max: Real,
     },
+    #[error(
+        "bin {bin} (re [{re_lo}, {re_hi}), eps [{eps_lo}, {eps_hi})): the correlation time is not measured: \
+         one sample per particle (fixed spheres in steady flow) has no lag; series in time \
+         (free particles) measure it (or write the bin flagged with unresolved_t = \"bound\")"
+    )]
+    Unmeasured {
+        bin: usize,
+        re_lo: Real,
+        re_hi: Real,
+        eps_lo: Real,
+        eps_hi: Real,
+    },
     #[error("{}: calibration TOML: {detail}", path.display())]
     Toml { path: PathBuf, detail: String },
     #[error(transparent)]

@@ -134,6 +134,7 @@ fn draw_autocorrelations(
             Correlation::Resolved { t } => format!("{}  T={t:.3e}", title(fit, b)),
             Correlation::LowerBound { tau_max } => format!("{}  T>{tau_max:.3e}", title(fit, b)),
             Correlation::Undefined => title(fit, b),
+            Correlation::Unmeasured => format!("{}  T not measured", title(fit, b)),
         };
         let mut chart = ChartBuilder::on(&area)
             .caption(caption, ("sans-serif", 14))

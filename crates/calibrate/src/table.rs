@@ -143,6 +143,18 @@ impl Calibration {
             let (t, bound) = match f.correlation {
                 Correlation::Resolved { t } => (Some(t), None),
                 Correlation::Undefined => (None, None),
+                Correlation::Unmeasured => match unresolved {
+                    Unresolved::Refuse => {
+                        return Err(Error::Unmeasured {
+                            bin: i,
+                            re_lo: r0,
+                            re_hi: r1,
+                            eps_lo: e0,
+                            eps_hi: e1,
+                        })
+                    }
+                    Unresolved::LowerBound => (None, None),
+                },
                 Correlation::LowerBound { tau_max } => match unresolved {
                     Unresolved::Refuse => {
                         return Err(Error::Unresolved {
@@ -169,7 +181,7 @@ impl Calibration {
                 mean_err: finite(f.mean_err),
                 sigma: filled.then_some(f.sigma),
                 sigma_err: finite(f.sigma_err),
-                t_resolved: bound.is_none(),
+                t_resolved: t.is_some(),
                 t,
                 t_lower_bound: bound,
                 t_err: f.t_err,
@@ -177,7 +189,7 @@ impl Calibration {
             let sigma = if filled { f.sigma } else { 0.0 };
             table.push([re, eps, sigma, t.or(bound).unwrap_or(0.0)]);
             counts.push(f.count);
-            resolved.push(bound.is_none());
+            resolved.push(t.is_some());
         }
         Ok(Calibration {
             calibration: Section {

@@ -183,7 +183,10 @@ pub fn run(
                 && comm.is_root()
                 && dl.steps % 50 == 0
             {
-                eprintln!("array {} step {} t {:.4e} U {:.6e}", run.index, dl.steps, flow.t, u);
+                eprintln!(
+                    "array {} step {} t {:.4e} U {:.6e}",
+                    run.index, dl.steps, flow.t, u
+                );
             }
             if flow.t >= setup.end_time || is_steady(&history).is_some() {
                 break;
@@ -222,7 +225,18 @@ pub fn run(
     let spheres = (0..centre.len())
         .map(|p| {
             let (c, f, u) = (centre[p], force[p], seen.u[p]);
-            [c[0], c[1], c[2], f[0], f[1], f[2], seen.eps[p], u[0], u[1], u[2]]
+            [
+                c[0],
+                c[1],
+                c[2],
+                f[0],
+                f[1],
+                f[2],
+                seen.eps[p],
+                u[0],
+                u[1],
+                u[2],
+            ]
         })
         .collect();
     let result = ArrayResult {

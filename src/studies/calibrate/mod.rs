@@ -118,8 +118,7 @@ pub fn run(
             file: file.clone(),
             line: None,
             key: "calibrate".into(),
-            allowed: "required by octograin calibrate: a [calibrate] table (docs/cases.md)"
-                .into(),
+            allowed: "required by octograin calibrate: a [calibrate] table (docs/cases.md)".into(),
         }
         .into());
     };
@@ -132,8 +131,9 @@ pub fn run(
         density: rho,
         viscosity: rho * nu,
     };
-    let bins = Bins::new(&k.re_edges, &k.eps_edges)
-        .map_err(|e| crate::Error::Calibration(format!("{file}: calibrate.re_edges / eps_edges: {e}")))?;
+    let bins = Bins::new(&k.re_edges, &k.eps_edges).map_err(|e| {
+        crate::Error::Calibration(format!("{file}: calibrate.re_edges / eps_edges: {e}"))
+    })?;
     let mut all: Vec<Sample> = Vec::new();
     let mut runs = Vec::new();
     for r in arrays(&case, &file)? {
@@ -162,7 +162,10 @@ pub fn run(
         closure: k.closure.clone(),
         kernel: format!("{:?}", fp.projection.kernel),
         filter_width: format!("{} d (meso level {})", k.filter_width, fp.level),
-        provenance: Provenance::current().to_string(),
+        provenance: {
+            let p = Provenance::current();
+            format!("commit {}, solver {}", p.commit, p.solver_hash)
+        },
     };
     let unresolved = if k.unresolved_t == "refuse" {
         Unresolved::Refuse

@@ -37,7 +37,9 @@ pub fn of_array(
             .map_err(|e| format!("array {run}, sphere {p}: {e}"))?;
         let wn = vec3::norm(w);
         if !(wn > 0.0) {
-            return Err(format!("array {run}, sphere {p}: no slip at the sphere (u_p = 0)"));
+            return Err(format!(
+                "array {run}, sphere {p}: no slip at the sphere (u_p = 0)"
+            ));
         }
         let fd = [s[3] - fluid.density * r.body_force * vp, s[4], s[5]];
         let along = vec3::dot(fd, w) / wn;
