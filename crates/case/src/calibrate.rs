@@ -37,7 +37,7 @@ pub struct CalibrateSpec {
     #[serde(default = "gap")]
     pub gap: Real,
     /// A run is steady when the superficial velocity changed by less than this
-    /// (relative) over the last tenth of the box's viscous time L²/ν.
+    /// (relative) over the last hundredth of the box's viscous time L²/ν.
     #[serde(default = "steady")]
     pub steady: Real,
     /// Bin edges in the filtered particle Reynolds number.

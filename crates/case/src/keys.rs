@@ -233,7 +233,7 @@ pub const KEYS: &[KeyDoc] = &[
     k("calibrate.kernel_width", "the Gaussian's standard deviation per axis, in diameters", "1.5", "finite, > 1/sqrt(12) = 0.2887; \"gaussian\" only"),
     k("calibrate.diffusion_steps", "implicit diffusion steps of the Gaussian", "4", "1..=64; \"gaussian\" only"),
     k("calibrate.gap", "the smallest surface-to-surface distance of a packing, in diameters", "0.05", "0..=0.5"),
-    k("calibrate.steady", "a run is steady when its superficial velocity changed by less than this (relative) over the last tenth of L^2/nu", "1e-4", "0 < steady < 1"),
+    k("calibrate.steady", "a run is steady when its superficial velocity changed by less than this (relative) over the last hundredth of L^2/nu", "1e-4", "0 < steady < 1"),
     k("calibrate.re_edges", "bin edges in the filtered particle Reynolds number rho_f eps |w| d / mu", "required", "at least 2, finite, >= 0, strictly increasing"),
     k("calibrate.eps_edges", "bin edges in the filtered fluid fraction", "required", "at least 2, in [0, 1], strictly increasing"),
     k("calibrate.unresolved_t", "a bin whose correlation time the runs do not resolve (fixed spheres: a steady drag)", "\"bound\" (its lower bound, flagged)", "\"bound\" or \"refuse\""),

@@ -6,7 +6,7 @@
 //!
 //! Steady: the superficial velocity U = (1/V) ∫ u_x dV (the spheres included,
 //! at rest) changed by less than `calibrate.steady` (relative) over the last
-//! tenth of the box's viscous time L²/ν, or `flow.end_time` came first (the
+//! hundredth of the box's viscous time L²/ν, or `flow.end_time` came first (the
 //! record says which). At the end each sphere has its resolved force F (the
 //! multiplier sum: the drag and the mean pressure gradient's ρ_f f V_p), and
 //! the filtered ε_p and u_p.
@@ -134,7 +134,7 @@ pub fn run(
     }
     let volume = setup.domain.volume();
     let l = setup.domain.lengths()[0];
-    let window = 0.1 * l * l / setup.flow.nu;
+    let window = 0.01 * l * l / setup.flow.nu;
     let superficial = |flow: &Flow| {
         let m = &flow.mesh;
         reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i]) / volume

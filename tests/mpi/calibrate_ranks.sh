@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Rank-count invariance of `octograin calibrate` (reference: exact — the micro
+# runs, the filter's sums into the meso cells and the kernel do not depend on
+# the partition, so the table must not either): the calibration of
+# tests/cases/good/calibrate_every_key.toml (two random arrays of fixed spheres,
+# 4 cells per diameter, the Gaussian kernel on meso cells of 2 d) on 1 and 2
+# ranks gives the same calibration.toml byte for byte; reported again from the
+# runs' records (a second call with the same --checkpoint folder, on 2 ranks)
+# it gives the same bytes once more.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+BIN=${OCTOGRAIN:-$PWD/target/release/octograin}
+[ -x "$BIN" ] || { echo "FAIL: no $BIN (cargo build --release)"; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+CASE=tests/cases/good/calibrate_every_key.toml
+"$BIN" calibrate "$CASE" --out "$tmp/c1" --checkpoint "$tmp/ck1" > "$tmp/c1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" calibrate "$CASE" --out "$tmp/c2" > "$tmp/c2.txt"
+grep -q "samples = " "$tmp/c1/calibration.toml" || { echo "FAIL: no table from 1 rank"; exit 1; }
+cmp "$tmp/c1/calibration.toml" "$tmp/c2/calibration.toml" || { echo "FAIL: the table differs between 1 and 2 ranks"; diff "$tmp/c1/calibration.toml" "$tmp/c2/calibration.toml" || true; exit 1; }
+echo "calibrate $CASE: the same table on 1 and 2 ranks ($(grep -c '^\[\[bins\]\]' "$tmp/c1/calibration.toml") bins)"
+# a finished run keeps its record, not its checkpoint
+rm -f "$tmp"/ck1/*.ckpt.h5
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" calibrate "$CASE" --out "$tmp/c3" --checkpoint "$tmp/ck1" --json > "$tmp/c3.json"
+python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+assert all(r["from_record"] for r in d["runs"]), "not every array was reported from its record"' "$tmp/c3.json" || { echo "FAIL: the second call did not report from the records"; exit 1; }
+cmp "$tmp/c1/calibration.toml" "$tmp/c3/calibration.toml" || { echo "FAIL: the table from the records differs"; exit 1; }
+echo "calibrate $CASE from the records on 2 ranks: the same table"
