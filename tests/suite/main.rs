@@ -4,6 +4,7 @@
 
 mod common;
 
+mod calibrate;
 mod case_files;
 mod dem_contacts;
 mod dem_cylinder;

@@ -1,0 +1,72 @@
+//! `octograin calibrate`'s micro side: a random array of fixed spheres run to
+//! steady state, and a calibration refused when its meso case is of other
+//! grains.
+//!
+//! Reference (exact): in a periodic box at steady state the spheres hold the
+//! whole driving force, Σ_p F_p = ρ_f f V (the fluid's momentum balance: no
+//! walls, no net flux through the periodic sides), up to the unsteadiness the
+//! stop rule leaves, ρ_f ε V dU/dt. The array is the first of
+//! tests/cases/good/calibrate_every_key.toml (16 spheres at φ = 0.2, 4 cells
+//! per diameter, steady to 1e-3 over L²/(100 ν)).
+
+use octograin::parallel::Comm;
+use octograin::setup::calibrate::{arrays, filter};
+use octograin::studies::calibrate::array;
+use std::path::Path;
+
+const EVERY_KEY: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/cases/good/calibrate_every_key.toml"
+);
+
+#[test]
+fn the_spheres_hold_the_driving_force_at_steady_state() {
+    let case = octograin::setup::load(Path::new(EVERY_KEY)).unwrap();
+    let runs = arrays(&case, EVERY_KEY).unwrap();
+    let fp = filter(&case, EVERY_KEY).unwrap();
+    let k = case.calibrate.as_ref().unwrap();
+    let r = &runs[0];
+    let res = array::run(&Comm::Serial, r, k.steady, &fp, None).unwrap();
+    assert_eq!(res.steady, 1, "steady before flow.end_time");
+    let held: f64 = res.spheres.iter().map(|s| s[3]).sum();
+    let rho = case.dlmfd.as_ref().unwrap().fluid_density;
+    let driving = rho * r.body_force * 0.004f64.powi(3);
+    let rel = (held - driving) / driving;
+    // the stop rule leaves |ΔU/U| < 1e-3 over the window: a residual of that order
+    assert!(
+        rel.abs() < 2e-3,
+        "Σ F = {held:e} against ρ f V = {driving:e} ({rel:+.2e})"
+    );
+    // every sphere sees fluid and a slip along the driving
+    for s in &res.spheres {
+        assert!(s[6] > 0.0 && s[6] < 1.0 && s[7] > 0.0, "{s:?}");
+    }
+}
+
+/// A calibration whose meso case is of other grains stops before any run,
+/// naming the key and the fluid's viscosity.
+#[test]
+fn a_meso_case_of_other_grains_is_refused() {
+    let text = std::fs::read_to_string(EVERY_KEY).unwrap();
+    let meso = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/good/twel_every_key.toml"
+    );
+    let text = text.replace("nu = 1e-6", "nu = 1.2e-6").replace(
+        "meso_case = \"twel_every_key.toml\"",
+        &format!("meso_case = {meso:?}"),
+    );
+    let dir = std::env::temp_dir().join(format!("octograin-calibrate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("other_grains.toml");
+    std::fs::write(&path, text).unwrap();
+    let e = octograin::studies::calibrate::run(&Comm::Serial, &path, &dir.join("out"), None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("calibrate.meso_case") && e.contains("flow.nu"),
+        "{e}"
+    );
+    assert!(!dir.join("out").exists(), "nothing written");
+    std::fs::remove_dir_all(&dir).ok();
+}
