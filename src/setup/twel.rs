@@ -24,7 +24,26 @@ fn table(c: &Checker, t: &TwelSpec) -> Result<Option<Stochastic>, CaseError> {
             t: r[3],
         })
         .collect();
-    let table = Table::from_rows(&rows).map_err(|e| {
+    let counted = |table: Table| {
+        if s.counts.is_empty() {
+            Ok(table)
+        } else {
+            table.with_counts(s.counts.clone())
+        }
+    };
+    if !s.t_resolved.is_empty() && s.t_resolved.len() != rows.len() {
+        let key = "twel.stochastic.t_resolved";
+        return Err(c.error(
+            c.line_for(&[key, "twel.stochastic"]),
+            key,
+            format!("({} values)", s.t_resolved.len()),
+            format!(
+                "one boolean per row of twel.stochastic.table ({} rows)",
+                rows.len()
+            ),
+        ));
+    }
+    let table = Table::from_rows(&rows).and_then(counted).map_err(|e| {
         let key = "twel.stochastic.table";
         c.error(
             c.line_for(&[key, "twel.stochastic"]),

@@ -225,6 +225,8 @@ pub const KEYS: &[KeyDoc] = &[
     k("twel.stochastic", "the Ornstein-Uhlenbeck stochastic drag C_d' (a [twel.stochastic] table)", "none (deterministic drag)", "a table with table and seed"),
     k("twel.stochastic.seed", "seed of the counter-based normal draws (seed, grain id, step)", "1", "0..=2^64-1"),
     k("twel.stochastic.table", "rows [re, eps, sigma, T]: sigma (drag-coefficient fluctuation) and T (correlation time, s) on a full (Re, eps) grid", "required", "at least one row; every (re, eps) of the grid once, sorted by re then eps; re >= 0, 0 < eps <= 1, sigma >= 0, T >= 0, all finite"),
+    k("twel.stochastic.counts", "samples each row was fitted to (written by octograin calibrate); a grain whose lookup gives weight to a row of 0 samples stops the run", "none", "one non-negative integer per row of table"),
+    k("twel.stochastic.t_resolved", "whether each row's T was measured (written by octograin calibrate; false: T is a lower bound or not measured)", "none", "one boolean per row of table"),
     k("calibrate", "a calibration of the stochastic drag (octograin calibrate): random arrays of fixed spheres in the periodic [domain] with the [flow] and [dlmfd] of this file, filtered onto meso cells and compared with a closure", "none", "a table, with [flow] and [dlmfd] (no dlmfd.particles) and domain.periodic all true"),
     k("calibrate.diameter", "the spheres' diameter d (m)", "required", "finite, > 0"),
     k("calibrate.closure", "the deterministic closure the resolved drag is compared with", "\"esteghamatian_2017\"", "\"esteghamatian_2017\", \"di_felice_1994\", \"beetstra_2007\" or \"tenneti_2011\""),

@@ -65,6 +65,12 @@ pub struct StochasticSpec {
     pub seed: u64,
     /// Rows [re, eps, sigma, T] on a full grid, sorted by re then eps.
     pub table: Vec<[Real; 4]>,
+    /// Samples each row was fitted to (a calibrated table); empty: not given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub counts: Vec<u64>,
+    /// Whether each row's T was measured (a calibrated table); empty: not given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub t_resolved: Vec<bool>,
 }
 
 fn one() -> u64 {

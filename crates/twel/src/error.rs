@@ -21,6 +21,8 @@ pub enum DragError {
 pub enum TableError {
     #[error("stochastic drag table: no rows")]
     Empty,
+    #[error("stochastic drag table: {counts} counts for {rows} rows (one per row)")]
+    Counts { counts: usize, rows: usize },
     #[error("stochastic drag table row {row}: {key} = {value}: {allowed}")]
     Value {
         row: usize,
@@ -106,6 +108,19 @@ pub enum MesoError {
         eps: Real,
         eps_min: Real,
         cell: Vec3,
+    },
+    #[error(
+        "step {step}, grain {gid} at Re_p = {re}, eps = {eps}: the stochastic table's row \
+         (re {row_re}, eps {row_eps}) has no samples (an empty bin of the calibration): \
+         calibrate over those conditions or narrow the table to the bins with samples"
+    )]
+    EmptyBin {
+        step: u64,
+        gid: u64,
+        re: Real,
+        eps: Real,
+        row_re: Real,
+        row_eps: Real,
     },
     #[error(transparent)]
     Flow(#[from] flow::FlowError),

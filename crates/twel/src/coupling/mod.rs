@@ -441,6 +441,16 @@ impl Meso {
             if let Some(sto) = &p.stochastic {
                 let fl = Fluctuation { seed: sto.seed };
                 let tp = sto.table.lookup(dr.re, eps);
+                if let Some((row_re, row_eps)) = tp.empty {
+                    return Err(MesoError::EmptyBin {
+                        step,
+                        gid,
+                        re: dr.re,
+                        eps,
+                        row_re,
+                        row_eps,
+                    });
+                }
                 st.clamped += tp.clamped as u64;
                 let old = self.c_prime.get(gid as usize).copied().unwrap_or(Real::NAN);
                 let c = if old.is_nan() || dt_prev <= 0.0 {

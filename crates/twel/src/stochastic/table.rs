@@ -9,6 +9,11 @@
 //! **clamped** to the nearest edge (the lookup says so), since the table is
 //! data, not a law to extrapolate. A grid of one re (or one eps) value is
 //! constant along that axis.
+//!
+//! A calibrated table (`octograin calibrate`) also says how many samples each
+//! row was fitted to (`with_counts`): a lookup that gives weight to a row of
+//! no samples says so (`Params::empty`), and the meso model refuses it, since
+//! σ and T there are not data.
 
 use super::super::error::TableError;
 use math::Real;
@@ -29,6 +34,9 @@ pub struct Params {
     pub t: Real,
     /// (Re, ε) was outside the table and the edge value was used
     pub clamped: bool,
+    /// the (re, eps) of a row of no samples given weight in the bilinear
+    /// lookup (`Table::with_counts`)
+    pub empty: Option<(Real, Real)>,
 }
 
 /// The checked table.
@@ -39,6 +47,8 @@ pub struct Table {
     /// row-major: re index × eps count + eps index
     sigma: Vec<Real>,
     t: Vec<Real>,
+    /// samples per row, when calibrated
+    counts: Option<Vec<u64>>,
 }
 
 fn check(
@@ -130,7 +140,20 @@ impl Table {
             eps,
             sigma: rows.iter().map(|r| r.sigma).collect(),
             t: rows.iter().map(|r| r.t).collect(),
+            counts: None,
         })
+    }
+
+    /// The table with the samples each row was fitted to (one per row).
+    pub fn with_counts(mut self, counts: Vec<u64>) -> Result<Table, TableError> {
+        if counts.len() != self.sigma.len() {
+            return Err(TableError::Counts {
+                counts: counts.len(),
+                rows: self.sigma.len(),
+            });
+        }
+        self.counts = Some(counts);
+        Ok(self)
     }
 
     /// σ and T at (re, eps): bilinear inside, clamped outside.
@@ -144,10 +167,23 @@ impl Table {
             (1.0 - u) * ((1.0 - v) * at(f, i, j) + v * at(f, i, j1))
                 + u * ((1.0 - v) * at(f, i1, j) + v * at(f, i1, j1))
         };
+        let weights = [
+            (i, j, (1.0 - u) * (1.0 - v)),
+            (i, j1, (1.0 - u) * v),
+            (i1, j, u * (1.0 - v)),
+            (i1, j1, u * v),
+        ];
+        let empty = self.counts.as_ref().and_then(|c| {
+            weights
+                .iter()
+                .find(|&&(a, b, w)| w > 0.0 && c[a * n + b] == 0)
+                .map(|&(a, b, _)| (self.re[a], self.eps[b]))
+        });
         Params {
             sigma: bil(&self.sigma),
             t: bil(&self.t),
             clamped: ca || cb,
+            empty,
         }
     }
 }

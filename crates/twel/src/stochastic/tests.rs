@@ -35,6 +35,7 @@ fn stationary_variance_and_correlation_are_exact() {
         sigma: 0.3,
         t: 0.5,
         clamped: false,
+        empty: None,
     };
     let dt = 0.1;
     let a = decay(dt, p.t);
@@ -65,6 +66,7 @@ fn zero_correlation_time_is_white_noise() {
         sigma: 0.2,
         t: 0.0,
         clamped: false,
+        empty: None,
     };
     assert_eq!(decay(0.01, 0.0), 0.0);
     let c = f.advance(123.0, &p, 0.01, 5, 9);
@@ -118,6 +120,7 @@ fn restart_from_the_saved_value_is_bit_identical() {
         sigma: 0.4,
         t: 0.03,
         clamped: false,
+        empty: None,
     };
     let run = |from: u64, c0: Real, to: u64| {
         let mut c = c0;
@@ -215,3 +218,28 @@ fn table_refuses_gaps_bad_values_and_disorder() {
 }
 
 use super::super::error::TableError;
+
+/// Exact (the bilinear weights): with the samples per row, a lookup that gives
+/// weight to a row of none names it; one that stays on counted rows does not.
+#[test]
+fn a_lookup_on_an_empty_row_names_it() {
+    let rows: Vec<Row> = [(0.0, 0.4), (0.0, 1.0), (20.0, 0.4), (20.0, 1.0)]
+        .iter()
+        .map(|&(re, eps)| Row {
+            re,
+            eps,
+            sigma: 0.1,
+            t: 1e-2,
+        })
+        .collect();
+    let t = Table::from_rows(&rows)
+        .unwrap()
+        .with_counts(vec![5, 0, 5, 5])
+        .unwrap();
+    assert_eq!(t.lookup(0.0, 0.4).empty, None);
+    assert_eq!(t.lookup(10.0, 0.4).empty, None);
+    assert_eq!(t.lookup(10.0, 0.7).empty, Some((0.0, 1.0)));
+    assert_eq!(t.lookup(20.0, 1.0).empty, None);
+    let bad = Table::from_rows(&rows).unwrap().with_counts(vec![1, 2]);
+    assert!(bad.is_err());
+}
