@@ -15,6 +15,17 @@
 //!   s the superficial slip (`twel::closure`'s normalisation). The run
 //!   measures the Re it reaches; the bins use the measured, filtered one.
 //!
+//! A free run (`motion = "free"`) lets the spheres (density ρ_p) settle along
+//! −x instead: the gravity g and the body force f together carry the spheres'
+//! buoyant weight and nothing else, so that the mixture does not accelerate,
+//!
+//!   ρ_f f V = n (ρ_p − ρ_f) V_p g,   i.e. ρ_f f = φ (ρ_p − ρ_f) g,
+//!
+//! and a settling sphere's drag balances the rest of its weight,
+//! F_d = (ρ_p − ρ_f) V_p g − ρ_f f V_p = ε (ρ_p − ρ_f) V_p g, which sets g from
+//! the closure's F_d at the asked Re (the homogeneous sedimentation of
+//! Yin & Koch 2007 and Uhlmann & Doychev 2014, in the frame of no mixture flux).
+//!
 //! and the filter (`calibrate::filter`) and closure the samples are made with.
 
 use calibrate::filter::FilterParams;
@@ -42,6 +53,9 @@ pub struct ArrayRun {
     pub seed: u64,
     /// f along x (m/s²)
     pub body_force: Real,
+    /// free: the spheres settle (gravity along −x, m/s²; 0 when fixed)
+    pub gravity: Real,
+    pub free: bool,
     /// the DLM/FD case of the run
     pub case: Case,
 }
@@ -157,16 +171,35 @@ pub fn arrays(case: &Case, file: &str) -> Result<Vec<ArrayRun>, CaseError> {
         let eps = 1.0 - phi;
         let s = r.re * mu / (rho * d);
         let drag = 3.0 * PI * mu * d * law.f_hat(r.re, eps) * s;
-        let body_force = drag / (rho * (volume / n as Real - vp));
+        let free = r.motion == "free";
+        let (body_force, gravity) = if free {
+            let g = drag / (eps * (k.density - rho) * vp);
+            (phi * (k.density - rho) * g / rho, g)
+        } else {
+            (drag / (rho * (volume / n as Real - vp)), 0.0)
+        };
         let mut run_case = case.clone();
         run_case.calibrate = None;
         if let Some(rf) = run_case.flow.as_mut() {
             rf.body_force = [body_force, 0.0, 0.0];
         }
         if let Some(rd) = run_case.dlmfd.as_mut() {
+            let (density, motion) = if free {
+                (k.density, MotionSpec::Free)
+            } else {
+                (rho, MotionSpec::Fixed)
+            };
+            rd.gravity = [-gravity, 0.0, 0.0];
             rd.particles = centres
                 .iter()
-                .map(|c| sphere(d, rho, std::array::from_fn(|a| dom.origin[a] + c[a])))
+                .map(|c| {
+                    sphere(
+                        d,
+                        density,
+                        motion,
+                        std::array::from_fn(|a| dom.origin[a] + c[a]),
+                    )
+                })
                 .collect();
         }
         runs.push(ArrayRun {
@@ -176,13 +209,15 @@ pub fn arrays(case: &Case, file: &str) -> Result<Vec<ArrayRun>, CaseError> {
             re_target: r.re,
             seed,
             body_force,
+            gravity,
+            free,
             case: run_case,
         });
     }
     Ok(runs)
 }
 
-fn sphere(d: Real, density: Real, centre: math::Vec3) -> ParticleSpec {
+fn sphere(d: Real, density: Real, motion: MotionSpec, centre: math::Vec3) -> ParticleSpec {
     ParticleSpec {
         shape: ParticleShape::Sphere,
         diameter: Some(d),
@@ -195,7 +230,7 @@ fn sphere(d: Real, density: Real, centre: math::Vec3) -> ParticleSpec {
         orientation: [1.0, 0.0, 0.0, 0.0],
         velocity: [0.0; 3],
         omega: [0.0; 3],
-        motion: MotionSpec::Fixed,
+        motion,
         amplitude: [0.0; 3],
         angular_amplitude: [0.0; 3],
         frequency: 0.0,

@@ -6,7 +6,10 @@
 # 4 cells per diameter, the Gaussian kernel on meso cells of 2 d) on 1 and 2
 # ranks gives the same calibration.toml byte for byte; reported again from the
 # runs' records (a second call with the same --checkpoint folder, on 2 ranks)
-# it gives the same bytes once more.
+# it gives the same bytes once more. A free array
+# (tests/cases/good/calibrate_free.toml: 24 settling spheres colliding through
+# the DEM, 100 samples each, the correlation time fitted) gives the same table
+# on 1 and 2 ranks too.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -28,3 +31,9 @@ d = json.load(open(sys.argv[1]))
 assert all(r["from_record"] for r in d["runs"]), "not every array was reported from its record"' "$tmp/c3.json" || { echo "FAIL: the second call did not report from the records"; exit 1; }
 cmp "$tmp/c1/calibration.toml" "$tmp/c3/calibration.toml" || { echo "FAIL: the table from the records differs"; exit 1; }
 echo "calibrate $CASE from the records on 2 ranks: the same table"
+FREE=tests/cases/good/calibrate_free.toml
+"$BIN" calibrate "$FREE" --out "$tmp/f1" > /dev/null
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" calibrate "$FREE" --out "$tmp/f2" > /dev/null
+grep -q "^t = " "$tmp/f1/calibration.toml" || { echo "FAIL: no correlation time fitted for the free array"; exit 1; }
+cmp "$tmp/f1/calibration.toml" "$tmp/f2/calibration.toml" || { echo "FAIL: the free array's table differs between 1 and 2 ranks"; diff "$tmp/f1/calibration.toml" "$tmp/f2/calibration.toml" || true; exit 1; }
+echo "calibrate $FREE: the same table on 1 and 2 ranks ($(grep -c '^t = ' "$tmp/f1/calibration.toml") bins with T)"

@@ -26,7 +26,8 @@ fn the_spheres_hold_the_driving_force_at_steady_state() {
     let fp = filter(&case, EVERY_KEY).unwrap();
     let k = case.calibrate.as_ref().unwrap();
     let r = &runs[0];
-    let res = array::run(&Comm::Serial, r, k.steady, &fp, None).unwrap();
+    let sm = array::Sampling::of(k);
+    let res = array::run(&Comm::Serial, r, &sm, &fp, None).unwrap();
     assert_eq!(res.steady, 1, "steady before flow.end_time");
     let held: f64 = res.spheres.iter().map(|s| s[3]).sum();
     let rho = case.dlmfd.as_ref().unwrap().fluid_density;

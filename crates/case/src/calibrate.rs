@@ -7,7 +7,9 @@
 //! gradient that the closure says gives the asked Reynolds number. The
 //! resolved drag is compared with the closure at the filtered slip and fluid
 //! fraction (`filter_width`, `kernel`), binned on `re_edges` × `eps_edges`.
-//! Checked in `calibrate_check.rs`.
+//! A free run (`motion = "free"`) lets the spheres settle at density
+//! `calibrate.density` instead, sampled `samples` times, every `sample_every`
+//! steps after `warmup`. Checked in `calibrate_check.rs`.
 
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +21,18 @@ use math::Real;
 pub struct CalibrateSpec {
     /// The spheres' diameter d (m).
     pub diameter: Real,
+    /// The spheres' density (kg/m³): free runs only.
+    #[serde(default = "density")]
+    pub density: Real,
+    /// Free runs: flow time (s) before the first sample.
+    #[serde(default)]
+    pub warmup: Real,
+    /// Free runs: samples per sphere.
+    #[serde(default = "samples")]
+    pub samples: u32,
+    /// Free runs: steps between two samples.
+    #[serde(default = "sample_every")]
+    pub sample_every: u32,
     /// The deterministic closure the resolved drag is measured against.
     #[serde(default = "closure")]
     pub closure: String,
@@ -66,11 +80,22 @@ pub struct CalibrationRun {
     /// Seed of the packing; 0: the run's position in the list, from 1.
     #[serde(default)]
     pub seed: u64,
-    /// "fixed": spheres at rest.
+    /// "fixed": spheres at rest; "free": spheres settling under gravity
+    /// against the mean pressure gradient that carries their weight, colliding
+    /// through `[dlmfd.contacts]`.
     #[serde(default = "fixed")]
     pub motion: String,
 }
 
+fn density() -> Real {
+    2500.0
+}
+fn samples() -> u32 {
+    100
+}
+fn sample_every() -> u32 {
+    5
+}
 fn closure() -> String {
     "esteghamatian_2017".into()
 }
@@ -97,6 +122,6 @@ fn fixed() -> String {
 }
 
 /// The motions `calibrate.runs[].motion` takes.
-pub const RUN_MOTIONS: [&str; 1] = ["fixed"];
+pub const RUN_MOTIONS: [&str; 2] = ["fixed", "free"];
 /// The policies `calibrate.unresolved_t` takes.
 pub const UNRESOLVED_T: [&str; 2] = ["bound", "refuse"];

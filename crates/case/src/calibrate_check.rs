@@ -153,5 +153,57 @@ pub fn calibrate(c: &Checker, k: &CalibrateSpec, case: &Case) -> Result<(), Case
             None,
         )?;
     }
+    if k.runs.iter().any(|r| r.motion == "free") {
+        free(c, k, case)?;
+    }
+    Ok(())
+}
+
+/// What a free run needs beside its own keys: evenly spaced samples (a fixed
+/// step), the DEM of the contacts, spheres heavier than the fluid, a warm-up.
+fn free(c: &Checker, k: &CalibrateSpec, case: &Case) -> Result<(), CaseError> {
+    let why = "with a free run in [[calibrate.runs]]";
+    let dt = case.flow.as_ref().map_or(0.0, |f| f.fixed_dt);
+    if !(dt > 0.0) {
+        return Err(CaseError::MissingKey {
+            file: c.file.to_string(),
+            line: c.index.line_of("flow"),
+            key: "flow.fixed_dt".into(),
+            allowed: format!("required {why}: the samples of a sphere evenly spaced in time"),
+        });
+    }
+    if case.dlmfd.as_ref().is_some_and(|d| d.contacts.is_none()) {
+        return Err(CaseError::MissingKey {
+            file: c.file.to_string(),
+            line: c.index.line_of("dlmfd"),
+            key: "dlmfd.contacts".into(),
+            allowed: format!("required {why}: the spheres collide through the DEM"),
+        });
+    }
+    let rho_f = case.dlmfd.as_ref().map_or(0.0, |d| d.fluid_density);
+    c.ensure(
+        k.density.is_finite() && k.density > rho_f,
+        "calibrate.density",
+        real(k.density),
+        Some(format!("dlmfd.fluid_density = {rho_f}")),
+    )?;
+    c.ensure(
+        k.warmup.is_finite() && k.warmup > 0.0,
+        "calibrate.warmup",
+        real(k.warmup),
+        Some(why.into()),
+    )?;
+    c.ensure(
+        (2..=100_000).contains(&k.samples),
+        "calibrate.samples",
+        k.samples,
+        None,
+    )?;
+    c.ensure(
+        (1..=10_000).contains(&k.sample_every),
+        "calibrate.sample_every",
+        k.sample_every,
+        None,
+    )?;
     Ok(())
 }

@@ -19,12 +19,43 @@ use crate::setup::calibrate::ArrayRun;
 use crate::studies::dlmfd::record::{Histories, Recorded, Scalars};
 use crate::studies::dlmfd::session::{Checkpointing, Session};
 use crate::studies::report::FromRecord;
-use calibrate::filter::{filter, FilterParams, Micro, Spheres};
+use calibrate::filter::{filter, FilterParams, Filtered, Micro, Spheres};
 use dlmfd::checkpoint::hex;
+use dlmfd::Dlmfd;
 use flow::Flow;
 use math::{Real, Vec3};
 use parallel::{reduce, Comm};
 use std::time::Instant;
+use suspension::Contacts;
+
+/// The columns of a free run's samples.
+pub const SAMPLED: [&str; 13] = [
+    "step", "t", "sphere", "fx", "fy", "fz", "eps", "ux", "uy", "uz", "vx", "vy", "vz",
+];
+
+/// How a run stops and samples (`[calibrate]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampling {
+    /// fixed: the steady test's relative change
+    pub steady: Real,
+    /// free: flow time before the first sample
+    pub warmup: Real,
+    /// free: samples per sphere
+    pub samples: u64,
+    /// free: steps between samples
+    pub every: u64,
+}
+
+impl Sampling {
+    pub fn of(k: &case::CalibrateSpec) -> Sampling {
+        Sampling {
+            steady: k.steady,
+            warmup: k.warmup,
+            samples: k.samples as u64,
+            every: k.sample_every as u64,
+        }
+    }
+}
 
 /// What one finished array gives.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -39,8 +70,10 @@ pub struct ArrayResult {
     pub steps: u64,
     pub t: Real,
     pub wall_s: Real,
-    /// per sphere: centre, resolved force, ε_p, u_p
+    /// per sphere: centre, resolved force, ε_p, u_p (fixed: at the last step)
     pub spheres: Vec<[Real; 10]>,
+    /// free: per sample and sphere: step, t, sphere, resolved force, ε_p, u_p, U_p
+    pub sampled: Vec<[Real; 13]>,
     /// (t, U) every step
     pub history: Vec<(Real, Real)>,
     #[serde(skip)]
@@ -67,6 +100,9 @@ impl Recorded for ArrayResult {
         );
         let history: Vec<[Real; 2]> = self.history.iter().map(|&(t, u)| [t, u]).collect();
         h.put("history", ["t", "U"], &history);
+        if !self.sampled.is_empty() {
+            h.put("sampled", SAMPLED, &self.sampled);
+        }
     }
 
     fn read(s: &Scalars, h: &Histories) -> Result<ArrayResult, String> {
@@ -81,6 +117,8 @@ impl Recorded for ArrayResult {
             t: s.get_real("t")?,
             wall_s: s.get_real("wall_s")?,
             spheres: h.get::<10>("spheres")?,
+            // a fixed array's record has none
+            sampled: h.get::<13>("sampled").unwrap_or_default(),
             history: h
                 .get::<2>("history")?
                 .into_iter()
@@ -93,10 +131,26 @@ impl Recorded for ArrayResult {
 
 /// What a checkpoint or record must be of: the array, its driving, the mesh,
 /// the stop rule and the filter.
-pub fn describe(run: &ArrayRun, steady: Real, f: &FilterParams) -> String {
+pub fn describe(run: &ArrayRun, sm: &Sampling, f: &FilterParams) -> String {
     let c = &run.case;
+    let how = if run.free {
+        format!(
+            "free, rho_p {}, g {:e}, dt {:e}, warmup {}, {} samples every {} steps",
+            c.dlmfd
+                .as_ref()
+                .and_then(|d| d.particles.first())
+                .map_or(0.0, |p| p.density),
+            run.gravity,
+            c.flow.as_ref().map_or(0.0, |f| f.fixed_dt),
+            sm.warmup,
+            sm.samples,
+            sm.every
+        )
+    } else {
+        format!("steady {}", sm.steady)
+    };
     format!(
-        "calibration array {}: n {} phi {} seed {} re {} f {:e}, box {:?}x{}, levels {}..{}, nu {}, steady {}, filter level {} {:?} samples {}",
+        "calibration array {}: n {} phi {} seed {} re {} f {:e}, box {:?}x{}, levels {}..{}, nu {}, {}, filter level {} {:?} samples {}",
         run.index,
         run.n,
         run.solid_fraction,
@@ -108,98 +162,21 @@ pub fn describe(run: &ArrayRun, steady: Real, f: &FilterParams) -> String {
         c.mesh.level,
         c.mesh.max_level,
         c.flow.as_ref().map_or(0.0, |f| f.nu),
-        steady,
+        how,
         f.level,
         f.projection.kernel,
         f.samples
     )
 }
 
-/// Run (or resume, or report from its record) the array `run`.
-pub fn run(
+/// The filtered view of every sphere now: (ε_p, u_p) per sphere.
+fn seen(
     comm: &Comm,
-    run: &ArrayRun,
-    steady: Real,
+    flow: &Flow,
+    dl: &Dlmfd,
     fp: &FilterParams,
-    plan: Option<&Checkpointing>,
-) -> Result<ArrayResult, crate::Error> {
-    let t0 = Instant::now();
-    let file = format!("calibrate.runs[{}]", run.index);
-    let setup = crate::setup::dlmfd::build(&run.case, &file)?;
-    let stem = format!("calibrate-array-{}-seed{}", run.index, run.seed);
-    let mut session = Session::new(plan, &stem, describe(run, steady, fp));
-    if let Some((mut r, from)) = session.recorded::<ArrayResult>(comm)? {
-        r.from_record = Some(from);
-        return Ok(r);
-    }
-    let volume = setup.domain.volume();
-    let l = setup.domain.lengths()[0];
-    let window = 0.01 * l * l / setup.flow.nu;
-    let superficial = |flow: &Flow| {
-        let m = &flow.mesh;
-        reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i]) / volume
-    };
-    let mut history: Vec<(Real, Real)> = Vec::new();
-    let (mut wall_before, mut finished) = (0.0, false);
-    let (mut flow, mut dl) = match session.resume(comm, &setup)? {
-        Some(r) => {
-            let v = &r.driver;
-            history = session
-                .driver_words::<2>(v, "history")?
-                .into_iter()
-                .map(|[t, u]| (t, u))
-                .collect();
-            let [[wb]] = session.driver_words(v, "wall")?[..] else {
-                return Err(session.corrupt("wall").into());
-            };
-            wall_before = wb;
-            finished = v["finished"].as_bool() == Some(true);
-            if history.is_empty() {
-                return Err(session.corrupt("history").into());
-            }
-            (r.flow, r.dl)
-        }
-        None => setup.start(comm)?,
-    };
-    let driver = |history: &[(Real, Real)]| {
-        let flat: Vec<Real> = history.iter().flat_map(|&(t, u)| [t, u]).collect();
-        serde_json::json!({
-            "history": hex(&flat),
-            "wall": hex(&[wall_before + t0.elapsed().as_secs_f64()]),
-        })
-    };
-    let is_steady = |history: &[(Real, Real)]| {
-        let &(t, u) = history.last()?;
-        let back = history.iter().rev().find(|h| h.0 <= t - window)?;
-        (((u - back.1) / u).abs() < steady).then_some(())
-    };
-    if !finished {
-        loop {
-            dl.step(comm, &mut flow)?;
-            let u = superficial(&flow);
-            history.push((flow.t, u));
-            session.after_step(comm, &flow, &dl, || driver(&history))?;
-            if std::env::var_os("OCTOGRAIN_PROGRESS").is_some()
-                && comm.is_root()
-                && dl.steps % 50 == 0
-            {
-                eprintln!(
-                    "array {} step {} t {:.4e} U {:.6e}",
-                    run.index, dl.steps, flow.t, u
-                );
-            }
-            if flow.t >= setup.end_time || is_steady(&history).is_some() {
-                break;
-            }
-        }
-        session.finish(comm, &flow, &dl, driver(&history))?;
-    }
-    // the resolved force of each sphere at the last step
-    let last = dl.steps;
-    let mut force = vec![[0.0; 3]; setup.particles.len()];
-    for r in dl.series.iter().rev().take_while(|r| r.step == last) {
-        force[r.particle] = r.force;
-    }
+    file: &str,
+) -> Result<Filtered, crate::Error> {
     let centre: Vec<Vec3> = dl.particles.iter().map(|p| p.centre).collect();
     let diameter: Vec<Real> = dl.particles.iter().map(|p| 2.0 * p.radius).collect();
     let n_own = flow.n_own();
@@ -213,18 +190,189 @@ pub fn run(
             &flow.u[2][..n_own],
         ],
     };
-    let seen = filter(
-        &micro,
-        &Spheres {
-            centre: &centre,
-            diameter: &diameter,
-        },
-        fp,
-    )
-    .map_err(|e| crate::Error::Calibration(format!("{file}: {e}")))?;
-    let spheres = (0..centre.len())
+    let spheres = Spheres {
+        centre: &centre,
+        diameter: &diameter,
+    };
+    filter(&micro, &spheres, fp).map_err(|e| crate::Error::Calibration(format!("{file}: {e}")))
+}
+
+/// The resolved force of each sphere at the last step.
+fn forces(dl: &Dlmfd) -> Vec<Vec3> {
+    let mut force = vec![[0.0; 3]; dl.particles.len()];
+    for r in dl.series.iter().rev().take_while(|r| r.step == dl.steps) {
+        force[r.particle] = r.force;
+    }
+    force
+}
+
+/// Whether step `step` of a free run is a sample, and which (`dt` fixed).
+fn sample_index(sm: &Sampling, dt: Real, step: u64) -> Option<u64> {
+    let first = (sm.warmup / dt - 1e-9).ceil().max(0.0) as u64;
+    (step >= first && (step - first) % sm.every == 0)
+        .then(|| (step - first) / sm.every)
+        .filter(|&i| i < sm.samples)
+}
+
+/// Run (or resume, or report from its record) the array `run`.
+pub fn run(
+    comm: &Comm,
+    run: &ArrayRun,
+    sm: &Sampling,
+    fp: &FilterParams,
+    plan: Option<&Checkpointing>,
+) -> Result<ArrayResult, crate::Error> {
+    let t0 = Instant::now();
+    let file = format!("calibrate.runs[{}]", run.index);
+    let setup = crate::setup::dlmfd::build(&run.case, &file)?;
+    let stem = format!("calibrate-array-{}-seed{}", run.index, run.seed);
+    let mut session = Session::new(plan, &stem, describe(run, sm, fp));
+    if let Some((mut r, from)) = session.recorded::<ArrayResult>(comm)? {
+        r.from_record = Some(from);
+        return Ok(r);
+    }
+    let volume = setup.domain.volume();
+    let l = setup.domain.lengths()[0];
+    let window = 0.01 * l * l / setup.flow.nu;
+    let superficial = |flow: &Flow| {
+        let m = &flow.mesh;
+        reduce::sum_by(comm, m.n_own(), |i| m.volume(i) * flow.u[0][i]) / volume
+    };
+    let mut history: Vec<(Real, Real)> = Vec::new();
+    let mut sampled: Vec<[Real; 13]> = Vec::new();
+    let (mut wall_before, mut finished) = (0.0, false);
+    let (mut flow, mut dl) = match session.resume(comm, &setup)? {
+        Some(r) => {
+            let v = &r.driver;
+            history = session
+                .driver_words::<2>(v, "history")?
+                .into_iter()
+                .map(|[t, u]| (t, u))
+                .collect();
+            if run.free {
+                sampled = session.driver_words::<13>(v, "sampled")?;
+            }
+            let [[wb]] = session.driver_words(v, "wall")?[..] else {
+                return Err(session.corrupt("wall").into());
+            };
+            wall_before = wb;
+            finished = v["finished"].as_bool() == Some(true);
+            if history.is_empty() {
+                return Err(session.corrupt("history").into());
+            }
+            (r.flow, r.dl)
+        }
+        None => setup.start(comm)?,
+    };
+    let resumed = !history.is_empty();
+    let mut contacts = match (
+        run.free,
+        crate::setup::suspension::contacts(&run.case, &setup),
+    ) {
+        (false, _) => None,
+        (true, None) => {
+            return Err(crate::Error::Calibration(format!(
+                "{file}: a free run needs [dlmfd.contacts]"
+            )))
+        }
+        (true, Some(c)) if resumed && !finished => Some(
+            Contacts::resume_beside(&flow, &dl.particles, &c, session.path())
+                .map_err(|e| crate::setup::suspension::contacts_error(&file, &e))?,
+        ),
+        (true, Some(c)) => Some(
+            Contacts::new(&flow, &dl.particles, &c)
+                .map_err(|e| crate::setup::suspension::contacts_error(&file, &e))?,
+        ),
+    };
+    let driver = |history: &[(Real, Real)], sampled: &[[Real; 13]]| {
+        let flat: Vec<Real> = history.iter().flat_map(|&(t, u)| [t, u]).collect();
+        let rows: Vec<Real> = sampled.iter().flatten().copied().collect();
+        serde_json::json!({
+            "history": hex(&flat),
+            "sampled": hex(&rows),
+            "wall": hex(&[wall_before + t0.elapsed().as_secs_f64()]),
+        })
+    };
+    let is_steady = |history: &[(Real, Real)]| {
+        let &(t, u) = history.last()?;
+        let back = history.iter().rev().find(|h| h.0 <= t - window)?;
+        (((u - back.1) / u).abs() < sm.steady).then_some(())
+    };
+    let dt = setup.flow.fixed_dt.unwrap_or(0.0);
+    let n = setup.particles.len();
+    let done = |sampled: &[[Real; 13]]| sampled.len() as u64 >= sm.samples * n as u64;
+    if !finished {
+        loop {
+            match contacts.as_mut() {
+                Some(k) => dl.step_with(comm, &mut flow, k)?,
+                None => dl.step(comm, &mut flow)?,
+            };
+            let u = superficial(&flow);
+            history.push((flow.t, u));
+            if run.free && sample_index(sm, dt, dl.steps).is_some() {
+                let view = seen(comm, &flow, &dl, fp, &file)?;
+                let f = forces(&dl);
+                for (p, part) in dl.particles.iter().enumerate() {
+                    let (w, v) = (view.u[p], part.velocity);
+                    sampled.push([
+                        dl.steps as Real,
+                        flow.t,
+                        p as Real,
+                        f[p][0],
+                        f[p][1],
+                        f[p][2],
+                        view.eps[p],
+                        w[0],
+                        w[1],
+                        w[2],
+                        v[0],
+                        v[1],
+                        v[2],
+                    ]);
+                }
+            }
+            let k = contacts.as_ref();
+            session.after_step_with(
+                comm,
+                &flow,
+                &dl,
+                || driver(&history, &sampled),
+                |path| match k {
+                    Some(c) => c
+                        .save(comm, &suspension::checkpoint::path_beside(path))
+                        .map_err(|e| crate::setup::suspension::contacts_error(&file, &e).into()),
+                    None => Ok(()),
+                },
+            )?;
+            if std::env::var_os("OCTOGRAIN_PROGRESS").is_some()
+                && comm.is_root()
+                && dl.steps % 50 == 0
+            {
+                eprintln!(
+                    "array {} step {} t {:.4e} U {:.6e} samples {}",
+                    run.index,
+                    dl.steps,
+                    flow.t,
+                    u,
+                    sampled.len() / n.max(1)
+                );
+            }
+            let over = if run.free {
+                done(&sampled)
+            } else {
+                is_steady(&history).is_some()
+            };
+            if over || flow.t >= setup.end_time {
+                break;
+            }
+        }
+        session.finish(comm, &flow, &dl, driver(&history, &sampled))?;
+    }
+    let view = seen(comm, &flow, &dl, fp, &file)?;
+    let force = forces(&dl);
+    let spheres = (0..n)
         .map(|p| {
-            let (c, f, u) = (centre[p], force[p], seen.u[p]);
+            let (c, f, u) = (dl.particles[p].centre, force[p], view.u[p]);
             [
                 c[0],
                 c[1],
@@ -232,7 +380,7 @@ pub fn run(
                 f[0],
                 f[1],
                 f[2],
-                seen.eps[p],
+                view.eps[p],
                 u[0],
                 u[1],
                 u[2],
@@ -244,7 +392,11 @@ pub fn run(
         solid_fraction: run.solid_fraction,
         body_force: run.body_force,
         superficial_velocity: history.last().map_or(Real::NAN, |h| h.1),
-        steady: is_steady(&history).is_some() as u64,
+        steady: if run.free {
+            done(&sampled) as u64
+        } else {
+            is_steady(&history).is_some() as u64
+        },
         cells: flow.tree.len() as u64,
         steps: dl.steps,
         t: flow.t,
@@ -255,6 +407,7 @@ pub fn run(
                 t0.elapsed().as_secs_f64()
             },
         spheres,
+        sampled,
         history,
         from_record: None,
     };

@@ -137,7 +137,7 @@ pub fn run(
     let mut all: Vec<Sample> = Vec::new();
     let mut runs = Vec::new();
     for r in arrays(&case, &file)? {
-        let res = array::run(comm, &r, k.steady, &fp, plan)?;
+        let res = array::run(comm, &r, &array::Sampling::of(&k), &fp, plan)?;
         let s = samples::of_array(r.index as u32, &res, law, &fluid, k.diameter)
             .map_err(|e| crate::Error::Calibration(format!("{file}: {e}")))?;
         runs.push(serde_json::json!({
@@ -147,6 +147,7 @@ pub fn run(
             "re_target": r.re_target,
             "seed": r.seed,
             "steps": res.steps,
+            "motion": if r.free { "free" } else { "fixed" },
             "steady": res.steady == 1,
             "cells": res.cells,
             "wall_s": res.wall_s,

@@ -310,6 +310,19 @@ impl Session {
         dl: &Dlmfd,
         driver: impl FnOnce() -> Value,
     ) -> Result<(), crate::Error> {
+        self.after_step_with(comm, flow, dl, driver, |_| Ok(()))
+    }
+
+    /// `after_step`, with `beside(checkpoint path)` called after each
+    /// checkpoint it writes (a state kept beside it: the contacts' DEM).
+    pub fn after_step_with(
+        &mut self,
+        comm: &Comm,
+        flow: &Flow,
+        dl: &Dlmfd,
+        driver: impl FnOnce() -> Value,
+        beside: impl FnOnce(&Path) -> Result<(), crate::Error>,
+    ) -> Result<(), crate::Error> {
         let Some(plan) = &self.plan else {
             return Ok(());
         };
@@ -319,6 +332,7 @@ impl Session {
         let stop = plan.stop_after > 0 && self.steps_here >= plan.stop_after;
         if by_steps || stop || comm.sum_u64(late as u64) > 0 {
             self.write(comm, flow, dl, driver(), false)?;
+            beside(&self.path)?;
         }
         if stop {
             return Err(DlmfdError::Paused {
