@@ -28,6 +28,7 @@ impl Ou {
             sigma: self.sigma,
             t: self.t,
             clamped: false,
+            empty: None,
         };
         let mut out = Vec::new();
         for particle in 0..self.series {
