@@ -27,7 +27,7 @@ fn the_spheres_hold_the_driving_force_at_steady_state() {
     let k = case.calibrate.as_ref().unwrap();
     let r = &runs[0];
     let sm = array::Sampling::of(k);
-    let res = array::run(&Comm::Serial, r, &sm, &fp, None).unwrap();
+    let res = array::run(&Comm::Serial, "calibrate_every_key", r, &sm, &fp, None).unwrap();
     assert_eq!(res.steady, 1, "steady before flow.end_time");
     let held: f64 = res.spheres.iter().map(|s| s[3]).sum();
     let rho = case.dlmfd.as_ref().unwrap().fluid_density;

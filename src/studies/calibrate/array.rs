@@ -214,9 +214,11 @@ fn sample_index(sm: &Sampling, dt: Real, step: u64) -> Option<u64> {
         .filter(|&i| i < sm.samples)
 }
 
-/// Run (or resume, or report from its record) the array `run`.
+/// Run (or resume, or report from its record) the array `run` of the case
+/// named `case` (its file stem: the checkpoint is `CASE-INDEX-seedSEED`).
 pub fn run(
     comm: &Comm,
+    case: &str,
     run: &ArrayRun,
     sm: &Sampling,
     fp: &FilterParams,
@@ -225,7 +227,7 @@ pub fn run(
     let t0 = Instant::now();
     let file = format!("calibrate.runs[{}]", run.index);
     let setup = crate::setup::dlmfd::build(&run.case, &file)?;
-    let stem = format!("calibrate-array-{}-seed{}", run.index, run.seed);
+    let stem = format!("{case}-{}-seed{}", run.index, run.seed);
     let mut session = Session::new(plan, &stem, describe(run, sm, fp));
     if let Some((mut r, from)) = session.recorded::<ArrayResult>(comm)? {
         r.from_record = Some(from);

@@ -134,10 +134,13 @@ pub fn run(
     let bins = Bins::new(&k.re_edges, &k.eps_edges).map_err(|e| {
         crate::Error::Calibration(format!("{file}: calibrate.re_edges / eps_edges: {e}"))
     })?;
+    let stem = path
+        .file_stem()
+        .map_or("calibrate".into(), |s| s.to_string_lossy().to_string());
     let mut all: Vec<Sample> = Vec::new();
     let mut runs = Vec::new();
     for r in arrays(&case, &file)? {
-        let res = array::run(comm, &r, &array::Sampling::of(&k), &fp, plan)?;
+        let res = array::run(comm, &stem, &r, &array::Sampling::of(&k), &fp, plan)?;
         let s = samples::of_array(r.index as u32, &res, law, &fluid, k.diameter)
             .map_err(|e| crate::Error::Calibration(format!("{file}: {e}")))?;
         runs.push(serde_json::json!({
