@@ -1,6 +1,6 @@
 //! `octograin calibrate`'s micro side: a random array of fixed spheres run to
-//! steady state, and a calibration refused when its meso case is of other
-//! grains.
+//! steady state; a calibration refused when its meso case is of another fluid,
+//! grid, kernel or closure; a meso run refused on an empty bin.
 //!
 //! Reference (exact): in a periodic box at steady state the spheres hold the
 //! whole driving force, Σ_p F_p = ρ_f f V (the fluid's momentum balance: no
@@ -47,14 +47,14 @@ fn the_spheres_hold_the_driving_force_at_steady_state() {
 /// A calibration whose meso case is of other grains stops before any run,
 /// naming the key and the fluid's viscosity.
 #[test]
-fn a_meso_case_of_other_grains_is_refused() {
+fn a_meso_case_of_another_fluid_or_grid_is_refused() {
     let text = std::fs::read_to_string(EVERY_KEY).unwrap();
     let meso = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/cases/good/twel_every_key.toml"
+        "/tests/cases/good/twel_calibrated.toml"
     );
     let text = text.replace("nu = 1e-6", "nu = 1.2e-6").replace(
-        "meso_case = \"twel_every_key.toml\"",
+        "meso_case = \"twel_calibrated.toml\"",
         &format!("meso_case = {meso:?}"),
     );
     let dir = std::env::temp_dir().join(format!("octograin-calibrate-{}", std::process::id()));
@@ -69,5 +69,57 @@ fn a_meso_case_of_other_grains_is_refused() {
         "{e}"
     );
     assert!(!dir.join("out").exists(), "nothing written");
+    // meso cells of another width, another kernel
+    let text = std::fs::read_to_string(EVERY_KEY).unwrap().replace(
+        "meso_case = \"twel_calibrated.toml\"",
+        &format!("meso_case = {meso:?}"),
+    );
+    for (from, to, says) in [
+        (
+            "filter_width = 2.0",
+            "filter_width = 1.0",
+            "meso cells of 2 d",
+        ),
+        ("kernel_width = 0.5", "kernel_width = 0.6", "kernel"),
+        (
+            "closure = \"tenneti_2011\"",
+            "closure = \"beetstra_2007\"",
+            "closure",
+        ),
+    ] {
+        std::fs::write(&path, text.replace(from, to)).unwrap();
+        let e = octograin::studies::calibrate::run(&Comm::Serial, &path, &dir.join("out"), None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("calibrate.meso_case") && e.contains(says),
+            "{from}: {e}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A meso run whose grains meet a bin of the calibration with no samples stops,
+/// naming the grain and the row (tests/cases/good/twel_calibrated.toml: two of
+/// its four rows have none).
+#[test]
+fn a_meso_run_on_an_empty_bin_stops() {
+    let case = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/good/twel_calibrated.toml"
+    );
+    let out = std::env::temp_dir().join(format!("octograin-empty-bin-{}", std::process::id()));
+    let ran = std::process::Command::new(env!("CARGO_BIN_EXE_octograin"))
+        .args(["run", case, "--no-progress", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&ran.stderr);
+    assert!(!ran.status.success(), "the run went on: {stderr}");
+    assert!(
+        stderr.contains("has no samples") && stderr.contains("grain"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    std::fs::remove_dir_all(&out).ok();
 }

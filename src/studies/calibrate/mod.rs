@@ -14,7 +14,8 @@
 //!    autocorrelations.
 //!
 //! A calibration that names a meso case (`calibrate.meso_case`) must be of its
-//! grains and fluid: the same d, ν and ρ_f, or it stops before any run.
+//! grains, fluid and meso grid: the same d, ν and ρ_f, meso cells of the
+//! filter's width, the same kernel and closure, or it stops before any run.
 
 pub mod array;
 pub mod samples;
@@ -93,7 +94,33 @@ fn check_meso(case: &Case, file: &str, case_path: &Path) -> Result<(), crate::Er
             nu(case)
         )));
     }
-    let rho_meso = meso.twel.as_ref().map_or(Real::NAN, |t| t.fluid_density);
+    let t = meso.twel.as_ref().expect("checked above");
+    // the meso model's cells, kernel and closure: what the filter and C̄ stand for
+    let cell = if t.cell_size > 0.0 {
+        t.cell_size * d
+    } else {
+        meso.domain.root_size / (1u64 << meso.mesh.level) as Real
+    };
+    if !same(cell, k.filter_width * k.diameter) {
+        return Err(mismatch(format!(
+            "its meso cells of {} d ({cell} m) differ from calibrate.filter_width = {} d",
+            cell / d,
+            k.filter_width
+        )));
+    }
+    if t.kernel != k.kernel || (t.kernel == "gaussian" && !same(t.kernel_width, k.kernel_width)) {
+        return Err(mismatch(format!(
+            "its kernel {:?} (width {} d) differs from calibrate.kernel {:?} (width {} d)",
+            t.kernel, t.kernel_width, k.kernel, k.kernel_width
+        )));
+    }
+    if t.closure != k.closure {
+        return Err(mismatch(format!(
+            "its closure {:?} differs from calibrate.closure {:?}",
+            t.closure, k.closure
+        )));
+    }
+    let rho_meso = t.fluid_density;
     let rho = case.dlmfd.as_ref().map_or(Real::NAN, |d| d.fluid_density);
     if !same(rho_meso, rho) {
         return Err(mismatch(format!(
