@@ -100,32 +100,98 @@ fn dist2(a: Vec3, b: Vec3, l: Vec3) -> Real {
         .sum()
 }
 
-/// The closest distance from centre `i` (at `x`) to any other.
-fn closest_to(x: Vec3, i: usize, centres: &[Vec3], l: Vec3) -> Real {
-    centres
-        .iter()
-        .enumerate()
-        .filter(|&(j, _)| j != i)
-        .map(|(_, &c)| dist2(x, c, l))
-        .fold(Real::INFINITY, Real::min)
-        .sqrt()
+/// Centres binned on a periodic grid of cells no smaller than the target hard
+/// diameter σ_t, so that every centre within σ_t of a point lies in the 27
+/// cells around it: a closest distance below σ_t is exact, one above it is
+/// only known to exceed σ_t, which is all the sweeps ask (the same bits as
+/// comparing every pair).
+struct Grid {
+    n: [usize; 3],
+    cell: Vec3,
+    bins: Vec<Vec<usize>>,
 }
 
-fn closest_pair(centres: &[Vec3], l: Vec3) -> Real {
-    (0..centres.len())
-        .map(|i| closest_to(centres[i], i, centres, l))
-        .fold(Real::INFINITY, Real::min)
+impl Grid {
+    fn new(centres: &[Vec3], l: Vec3, sigma: Real) -> Grid {
+        let n: [usize; 3] = std::array::from_fn(|k| ((l[k] / sigma).floor() as usize).max(1));
+        let cell = std::array::from_fn(|k| l[k] / n[k] as Real);
+        let mut g = Grid {
+            n,
+            cell,
+            bins: vec![Vec::new(); n[0] * n[1] * n[2]],
+        };
+        for (i, &c) in centres.iter().enumerate() {
+            let b = g.bin(c);
+            g.bins[b].push(i);
+        }
+        g
+    }
+
+    fn coords(&self, x: Vec3) -> [usize; 3] {
+        std::array::from_fn(|k| ((x[k] / self.cell[k]) as usize).min(self.n[k] - 1))
+    }
+
+    fn bin(&self, x: Vec3) -> usize {
+        let c = self.coords(x);
+        (c[2] * self.n[1] + c[1]) * self.n[0] + c[0]
+    }
+
+    fn moved(&mut self, i: usize, from: Vec3, to: Vec3) {
+        let (a, b) = (self.bin(from), self.bin(to));
+        if a != b {
+            self.bins[a].retain(|&j| j != i);
+            self.bins[b].push(i);
+        }
+    }
+
+    /// The closest distance from `x` to a centre other than `i`, exact below σ_t.
+    fn closest_to(&self, x: Vec3, i: usize, centres: &[Vec3], l: Vec3) -> Real {
+        let c = self.coords(x);
+        let mut cells: Vec<usize> = Vec::with_capacity(27);
+        for dz in [-1i64, 0, 1] {
+            for dy in [-1i64, 0, 1] {
+                for dx in [-1i64, 0, 1] {
+                    let w =
+                        |k: usize, d: i64| (c[k] as i64 + d).rem_euclid(self.n[k] as i64) as usize;
+                    cells.push((w(2, dz) * self.n[1] + w(1, dy)) * self.n[0] + w(0, dx));
+                }
+            }
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        cells
+            .iter()
+            .flat_map(|&b| self.bins[b].iter())
+            .filter(|&&j| j != i)
+            .map(|&j| dist2(x, centres[j], l))
+            .fold(Real::INFINITY, Real::min)
+            .sqrt()
+    }
+
+    fn closest_pair(&self, centres: &[Vec3], l: Vec3) -> Real {
+        (0..centres.len())
+            .map(|i| self.closest_to(centres[i], i, centres, l))
+            .fold(Real::INFINITY, Real::min)
+    }
 }
 
 /// One sweep at hard diameter `sigma`: the fraction of moves kept.
-fn sweep(centres: &mut [Vec3], sigma: Real, delta: Real, l: Vec3, rng: &mut ChaCha8Rng) -> Real {
+fn sweep(
+    centres: &mut [Vec3],
+    grid: &mut Grid,
+    sigma: Real,
+    delta: Real,
+    l: Vec3,
+    rng: &mut ChaCha8Rng,
+) -> Real {
     let mut kept = 0usize;
     for i in 0..centres.len() {
         let trial: Vec3 = std::array::from_fn(|k| {
             let x = centres[i][k] + rng.random_range(-delta..delta);
             x.rem_euclid(l[k])
         });
-        if closest_to(trial, i, centres, l) >= sigma {
+        if grid.closest_to(trial, i, centres, l) >= sigma {
+            grid.moved(i, centres[i], trial);
             centres[i] = trial;
             kept += 1;
         }
@@ -145,7 +211,8 @@ pub fn random_spheres(p: &PackingParams) -> Result<Vec<Vec3>, PackingError> {
     if p.n == 1 {
         return Ok(centres);
     }
-    let mut sigma = closest_pair(&centres, l).min(target);
+    let mut grid = Grid::new(&centres, l, target);
+    let mut sigma = grid.closest_pair(&centres, l).min(target);
     let mut delta = 0.25 * target;
     let mut sweeps = 0;
     let adapt =
@@ -161,13 +228,13 @@ pub fn random_spheres(p: &PackingParams) -> Result<Vec<Vec3>, PackingError> {
                 reached: sigma,
             });
         }
-        let kept = sweep(&mut centres, sigma, delta, l, &mut rng);
+        let kept = sweep(&mut centres, &mut grid, sigma, delta, l, &mut rng);
         delta = adapt(delta, kept);
-        sigma = closest_pair(&centres, l).min(target);
+        sigma = grid.closest_pair(&centres, l).min(target);
         sweeps += 1;
     }
     for _ in 0..p.settle {
-        let kept = sweep(&mut centres, target, delta, l, &mut rng);
+        let kept = sweep(&mut centres, &mut grid, target, delta, l, &mut rng);
         delta = adapt(delta, kept);
     }
     Ok(centres)
@@ -176,6 +243,17 @@ pub fn random_spheres(p: &PackingParams) -> Result<Vec<Vec3>, PackingError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every pair compared: the check the grid must agree with.
+    fn brute_closest_pair(c: &[Vec3], l: Vec3) -> Real {
+        let mut m = Real::INFINITY;
+        for i in 0..c.len() {
+            for j in 0..i {
+                m = m.min(dist2(c[i], c[j], l).sqrt());
+            }
+        }
+        m
+    }
 
     fn params(n: usize, l: Real, seed: u64) -> PackingParams {
         PackingParams {
@@ -199,7 +277,7 @@ mod tests {
         assert!((p.solid_fraction() - 0.499).abs() < 1e-3);
         let c = random_spheres(&p).unwrap();
         assert_eq!(c.len(), 61);
-        let closest = closest_pair(&c, p.box_size);
+        let closest = brute_closest_pair(&c, p.box_size);
         assert!(closest >= 1.05, "closest pair {closest}");
         assert!(c.iter().flatten().all(|&x| (0.0..4.0).contains(&x)));
     }
