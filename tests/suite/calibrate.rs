@@ -123,3 +123,46 @@ fn a_meso_run_on_an_empty_bin_stops() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// A record in the checkpoint folder made of another run under the same name
+/// (here: another steady test) is refused, naming the file and both runs.
+#[test]
+fn a_record_of_another_run_is_refused() {
+    use octograin::studies::dlmfd::session::Checkpointing;
+    let case = octograin::setup::load(Path::new(EVERY_KEY)).unwrap();
+    let runs = arrays(&case, EVERY_KEY).unwrap();
+    let fp = filter(&case, EVERY_KEY).unwrap();
+    let k = case.calibrate.as_ref().unwrap();
+    let dir = std::env::temp_dir().join(format!("octograin-records-{}", std::process::id()));
+    let plan = Checkpointing {
+        dir: dir.clone(),
+        minutes: 0.0,
+        steps: 0,
+        stop_after: 0,
+        from: None,
+        rerun_stale: false,
+    };
+    let sm = array::Sampling::of(k);
+    let r = &runs[0];
+    array::run(&Comm::Serial, "every_key", r, &sm, &fp, Some(&plan)).unwrap();
+    // the finished run keeps its record, not its checkpoint
+    for f in std::fs::read_dir(&dir).unwrap() {
+        let p = f.unwrap().path();
+        if p.to_string_lossy().ends_with(".ckpt.h5") {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
+    let other = array::Sampling {
+        steady: 2.0 * sm.steady,
+        ..sm
+    };
+    let e = array::run(&Comm::Serial, "every_key", r, &other, &fp, Some(&plan))
+        .err()
+        .expect("the record of another run")
+        .to_string();
+    assert!(
+        e.contains("every_key-0-seed7") && e.contains("record of another run"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
