@@ -24,7 +24,12 @@
 //! and a settling sphere's drag balances the rest of its weight,
 //! F_d = (ρ_p − ρ_f) V_p g − ρ_f f V_p = ε (ρ_p − ρ_f) V_p g, which sets g from
 //! the closure's F_d at the asked Re (the homogeneous sedimentation of
-//! Yin & Koch 2007 and Uhlmann & Doychev 2014, in the frame of no mixture flux).
+//! Yin & Koch 2007 and Uhlmann & Doychev 2014). The mixture's momentum is then
+//! conserved; it starts as that of zero volume flux at the asked slip
+//! w = s/ε, (1 − φ)U_f + φV = 0, U_f − V = w: the fluid at U_f = φw and every
+//! sphere at V = −(1 − φ)w, so that the run starts near its settled state
+//! (from rest, heavy spheres overshoot: at ρ_p/ρ_f = 10 and φ = 0.5 the start
+//! from rest met CFL 1.5 in 11 steps).
 //!
 //! and the filter (`calibrate::filter`) and closure the samples are made with.
 
@@ -180,8 +185,14 @@ pub fn arrays(case: &Case, file: &str) -> Result<Vec<ArrayRun>, CaseError> {
         };
         let mut run_case = case.clone();
         run_case.calibrate = None;
+        // free: the zero-volume-flux start at the asked slip
+        let w = if free { s / eps } else { 0.0 };
         if let Some(rf) = run_case.flow.as_mut() {
             rf.body_force = [body_force, 0.0, 0.0];
+            if free {
+                rf.initial = case::Initial::Uniform;
+                rf.velocity = [phi * w, 0.0, 0.0];
+            }
         }
         if let Some(rd) = run_case.dlmfd.as_mut() {
             let (density, motion) = if free {

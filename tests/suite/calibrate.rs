@@ -157,8 +157,7 @@ fn a_record_of_another_run_is_refused() {
         ..sm
     };
     let e = array::run(&Comm::Serial, "every_key", r, &other, &fp, Some(&plan))
-        .err()
-        .expect("the record of another run")
+        .expect_err("the record of another run")
         .to_string();
     assert!(
         e.contains("every_key-0-seed7") && e.contains("record of another run"),

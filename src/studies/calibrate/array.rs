@@ -135,7 +135,7 @@ pub fn describe(run: &ArrayRun, sm: &Sampling, f: &FilterParams) -> String {
     let c = &run.case;
     let how = if run.free {
         format!(
-            "free, rho_p {}, g {:e}, dt {:e}, warmup {}, {} samples every {} steps",
+            "free from zero volume flux, rho_p {}, g {:e}, dt {:e}, warmup {}, {} samples every {} steps",
             c.dlmfd
                 .as_ref()
                 .and_then(|d| d.particles.first())
