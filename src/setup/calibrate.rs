@@ -33,6 +33,7 @@
 //!
 //! and the filter (`calibrate::filter`) and closure the samples are made with.
 
+use super::dlmfd::bad;
 use calibrate::filter::FilterParams;
 use case::{Case, CaseError, MotionSpec, ParticleShape, ParticleSpec};
 use math::Real;
@@ -63,16 +64,6 @@ pub struct ArrayRun {
     pub free: bool,
     /// the DLM/FD case of the run
     pub case: Case,
-}
-
-fn bad(file: &str, key: String, value: impl std::fmt::Display, allowed: String) -> CaseError {
-    CaseError::OutOfRange {
-        file: file.to_string(),
-        line: None,
-        key,
-        value: value.to_string(),
-        allowed,
-    }
 }
 
 /// The closure of `[calibrate]` (the case reader checked its name).

@@ -36,7 +36,12 @@ use math::Real;
 use shape::Shape;
 
 /// A case error about `key` (the line is filled in by the case checker).
-fn bad(file: &str, key: String, value: impl std::fmt::Display, allowed: String) -> CaseError {
+pub(crate) fn bad(
+    file: &str,
+    key: String,
+    value: impl std::fmt::Display,
+    allowed: String,
+) -> CaseError {
     CaseError::OutOfRange {
         file: file.to_string(),
         line: None,
