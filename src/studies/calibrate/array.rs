@@ -11,6 +11,9 @@
 //! multiplier sum: the drag and the mean pressure gradient's ρ_f f V_p), and
 //! the filtered ε_p and u_p.
 //!
+//! Free spheres carry their refined shells with them: the mesh adapts whenever
+//! one nears the edge of its shell, as in `octograin run`.
+//!
 //! Checkpointed and resumed as every long study (`dlmfd::session`); a finished
 //! run leaves a record with its provenance, from which `calibrate` reports
 //! again, the same bits.
@@ -135,7 +138,7 @@ pub fn describe(run: &ArrayRun, sm: &Sampling, f: &FilterParams) -> String {
     let c = &run.case;
     let how = if run.free {
         format!(
-            "free from zero volume flux, rho_p {}, g {:e}, dt {:e}, warmup {}, {} samples every {} steps",
+            "free from zero volume flux, shells followed, rho_p {}, g {:e}, dt {:e}, warmup {}, {} samples every {} steps",
             c.dlmfd
                 .as_ref()
                 .and_then(|d| d.particles.first())
@@ -303,8 +306,16 @@ pub fn run(
     let dt = setup.flow.fixed_dt.unwrap_or(0.0);
     let n = setup.particles.len();
     let done = |sampled: &[[Real; 13]]| sampled.len() as u64 >= sm.samples * n as u64;
+    let (h_surface, shell) = (setup.surface_h(), setup.refine.shell);
     if !finished {
         loop {
+            // free spheres carry their refined shells with them: every
+            // adapt_every steps (flow.adapt.every), and whenever one nears the
+            // edge of its shell (`Dlmfd::strayed`), as `octograin run` does
+            let due = setup.adapt_every > 0 && dl.steps % setup.adapt_every == 0;
+            if run.free && dl.steps > 0 && (due || dl.strayed(shell, h_surface)) {
+                dl.adapt(comm, &mut flow, &setup.adapt, &setup.refine)?;
+            }
             match contacts.as_mut() {
                 Some(k) => dl.step_with(comm, &mut flow, k)?,
                 None => dl.step(comm, &mut flow)?,
