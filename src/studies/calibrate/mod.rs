@@ -4,7 +4,8 @@
 //!
 //! 1. `setup::calibrate`: each `[[calibrate.runs]]` entry a periodic random
 //!    array of fixed spheres, driven towards its Reynolds number;
-//! 2. `array`: each run to steady state (checkpointed, resumed, recorded),
+//! 2. `array`: each run to steady state (checkpointed, resumed, recorded:
+//!    `result`),
 //!    then filtered onto the meso grid, the micro tree coarsened;
 //! 3. `samples`: each sphere's resolved drag against the closure at the
 //!    filtered slip and fluid fraction;
@@ -18,6 +19,7 @@
 //! filter's width, the same kernel and closure, or it stops before any run.
 
 pub mod array;
+pub mod result;
 pub mod samples;
 
 use crate::setup::calibrate::{arrays, closure, filter};

@@ -15,7 +15,7 @@
 //! A free run gives these at every sample of every sphere, its slip then
 //! w = u_p − U_p with U_p the sphere's velocity.
 
-use super::array::ArrayResult;
+use super::result::ArrayResult;
 use calibrate::Sample;
 use math::{vec3, Real, Vec3};
 use std::f64::consts::PI;
