@@ -31,7 +31,9 @@
 //! (from rest, heavy spheres overshoot: at ρ_p/ρ_f = 10 and φ = 0.5 the start
 //! from rest met CFL 1.5 in 11 steps).
 //!
-//! and the filter (`calibrate::filter`) and closure the samples are made with.
+//! and the filter (`calibrate::filter`) and closure the samples are made with;
+//! `check_meso`: the meso case a calibration names, of the same grains, fluid,
+//! cells, kernel and closure.
 
 use super::dlmfd::bad;
 use calibrate::filter::FilterParams;
@@ -39,6 +41,7 @@ use case::{Case, CaseError, MotionSpec, ParticleShape, ParticleSpec};
 use math::Real;
 use shape::packing::{random_spheres, PackingParams};
 use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
 use twel::projection::{Kernel, ProjectionParams};
 use twel::DragLaw;
 
@@ -237,4 +240,86 @@ fn sphere(d: Real, density: Real, motion: MotionSpec, centre: math::Vec3) -> Par
         angular_amplitude: [0.0; 3],
         frequency: 0.0,
     }
+}
+
+/// The file `calibrate.meso_case` names, relative to the calibration case at
+/// `case_path` (None: it names none).
+pub fn meso_path(case: &Case, case_path: &Path) -> Option<PathBuf> {
+    let m = Path::new(case.calibrate.as_ref()?.meso_case.as_deref()?);
+    Some(if m.is_absolute() {
+        m.to_path_buf()
+    } else {
+        case_path.parent().unwrap_or(Path::new(".")).join(m)
+    })
+}
+
+/// The meso case `meso` (read from `path`, `meso_path`) against the micro
+/// runs' spheres, fluid, cells, kernel and closure.
+pub fn check_meso(case: &Case, file: &str, meso: &Case, path: &Path) -> Result<(), CaseError> {
+    let Some(k) = case.calibrate.as_ref() else {
+        return Ok(());
+    };
+    let m = k.meso_case.as_deref().unwrap_or("");
+
+    let mismatch = |what: String| CaseError::OutOfRange {
+        file: file.to_string(),
+        line: None,
+        key: "calibrate.meso_case".into(),
+        value: format!("{m:?}"),
+        allowed: format!("a meso case of the micro runs' grains and fluid: {what}"),
+    };
+    if meso.twel.is_none() {
+        return Err(mismatch(format!("{} has no [twel] table", path.display())));
+    }
+    let same = |a: Real, b: Real| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    let d = case::twel_check::reference_diameter(&meso).unwrap_or(Real::NAN);
+    if !same(d, k.diameter) {
+        return Err(mismatch(format!(
+            "its grains' diameter {d} ({}: twel.diameter or the [[dem.insert]] spheres) differs from calibrate.diameter = {}",
+            path.display(),
+            k.diameter
+        )));
+    }
+    let nu = |c: &Case| c.flow.as_ref().map_or(Real::NAN, |f| f.nu);
+    if !same(nu(&meso), nu(case)) {
+        return Err(mismatch(format!(
+            "its flow.nu = {} differs from this file's {}",
+            nu(&meso),
+            nu(case)
+        )));
+    }
+    let t = meso.twel.as_ref().expect("checked above");
+    // the meso model's cells, kernel and closure: what the filter and C̄ stand for
+    let cell = if t.cell_size > 0.0 {
+        t.cell_size * d
+    } else {
+        meso.domain.root_size / (1u64 << meso.mesh.level) as Real
+    };
+    if !same(cell, k.filter_width * k.diameter) {
+        return Err(mismatch(format!(
+            "its meso cells of {} d ({cell} m) differ from calibrate.filter_width = {} d",
+            cell / d,
+            k.filter_width
+        )));
+    }
+    if t.kernel != k.kernel || (t.kernel == "gaussian" && !same(t.kernel_width, k.kernel_width)) {
+        return Err(mismatch(format!(
+            "its kernel {:?} (width {} d) differs from calibrate.kernel {:?} (width {} d)",
+            t.kernel, t.kernel_width, k.kernel, k.kernel_width
+        )));
+    }
+    if t.closure != k.closure {
+        return Err(mismatch(format!(
+            "its closure {:?} differs from calibrate.closure {:?}",
+            t.closure, k.closure
+        )));
+    }
+    let rho_meso = t.fluid_density;
+    let rho = case.dlmfd.as_ref().map_or(Real::NAN, |d| d.fluid_density);
+    if !same(rho_meso, rho) {
+        return Err(mismatch(format!(
+            "its twel.fluid_density = {rho_meso} differs from this file's dlmfd.fluid_density = {rho}"
+        )));
+    }
+    Ok(())
 }

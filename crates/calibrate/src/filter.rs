@@ -95,26 +95,35 @@ pub struct Filtered {
 pub fn level_of(tree: &Tree, width: Real) -> Result<u8, FilterError> {
     let coarsest = tree.min_level();
     let root = tree.domain().root_size();
-    let allowed = (0..=coarsest)
-        .map(|k| format!("{}", root / (1u64 << k) as Real))
-        .collect::<Vec<_>>()
-        .join(", ");
     let ratio = root / width;
     let k = ratio.log2().round();
     let exact = k >= 0.0 && (root / 2f64.powi(k as i32) - width).abs() <= 1e-9 * width;
     if !(width.is_finite() && width > 0.0 && exact && k <= coarsest as Real) {
-        return Err(FilterError::Width {
-            width,
-            level: if k.is_finite() && k >= 0.0 {
-                k as u8
-            } else {
-                0
-            },
-            coarsest,
-            allowed,
-        });
+        let level = if k.is_finite() && k >= 0.0 {
+            k as u8
+        } else {
+            0
+        };
+        return Err(width_error(tree, width, level));
     }
     Ok(k as u8)
+}
+
+/// The refusal of a filter of width `width` (level `level`) on `tree`, naming
+/// the widths it can carry.
+fn width_error(tree: &Tree, width: Real, level: u8) -> FilterError {
+    let coarsest = tree.min_level();
+    let root = tree.domain().root_size();
+    let allowed = (0..=coarsest)
+        .map(|k| format!("{}", root / (1u64 << k) as Real))
+        .collect::<Vec<_>>()
+        .join(", ");
+    FilterError::Width {
+        width,
+        level,
+        coarsest,
+        allowed,
+    }
 }
 
 /// The periodic images' minimum-image squared distance from `x` to `c`.
@@ -215,7 +224,7 @@ pub fn filter(m: &Micro, s: &Spheres, p: &FilterParams) -> Result<Filtered, Filt
     }
     if p.level > tree.min_level() {
         let w = tree.domain().cell_size(p.level);
-        return Err(level_of(tree, w).unwrap_err());
+        return Err(width_error(tree, w, p.level));
     }
     let meso = Tree::uniform(tree.domain().clone(), p.level);
     let near = buckets(&meso, s);

@@ -22,11 +22,11 @@ pub mod array;
 pub mod result;
 pub mod samples;
 
-use crate::setup::calibrate::{arrays, closure, filter};
+use crate::setup::calibrate::{arrays, check_meso, closure, filter, meso_path};
 use crate::studies::dlmfd::session::Checkpointing;
 use crate::studies::provenance::Provenance;
 use calibrate::{Bins, Calibration, Header, Params, Sample, Unresolved};
-use case::{Case, CaseError};
+use case::CaseError;
 use math::Real;
 use parallel::Comm;
 use std::path::{Path, PathBuf};
@@ -48,90 +48,6 @@ pub struct Report {
     pub text: String,
 }
 
-fn relative(case_path: &Path, p: &str) -> PathBuf {
-    let p = Path::new(p);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        case_path.parent().unwrap_or(Path::new(".")).join(p)
-    }
-}
-
-/// The meso case `calibrate.meso_case` against the micro runs' spheres and fluid.
-fn check_meso(case: &Case, file: &str, case_path: &Path) -> Result<(), crate::Error> {
-    let Some(k) = case.calibrate.as_ref() else {
-        return Ok(());
-    };
-    let Some(m) = k.meso_case.as_deref() else {
-        return Ok(());
-    };
-    let path = relative(case_path, m);
-    let meso = crate::setup::load(&path)?;
-    let mismatch = |what: String| {
-        crate::Error::Case(CaseError::OutOfRange {
-            file: file.to_string(),
-            line: None,
-            key: "calibrate.meso_case".into(),
-            value: format!("{m:?}"),
-            allowed: format!("a meso case of the micro runs' grains and fluid: {what}"),
-        })
-    };
-    if meso.twel.is_none() {
-        return Err(mismatch(format!("{} has no [twel] table", path.display())));
-    }
-    let same = |a: Real, b: Real| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
-    let d = case::twel_check::reference_diameter(&meso).unwrap_or(Real::NAN);
-    if !same(d, k.diameter) {
-        return Err(mismatch(format!(
-            "its grains' diameter {d} ({}: twel.diameter or the [[dem.insert]] spheres) differs from calibrate.diameter = {}",
-            path.display(),
-            k.diameter
-        )));
-    }
-    let nu = |c: &Case| c.flow.as_ref().map_or(Real::NAN, |f| f.nu);
-    if !same(nu(&meso), nu(case)) {
-        return Err(mismatch(format!(
-            "its flow.nu = {} differs from this file's {}",
-            nu(&meso),
-            nu(case)
-        )));
-    }
-    let t = meso.twel.as_ref().expect("checked above");
-    // the meso model's cells, kernel and closure: what the filter and C̄ stand for
-    let cell = if t.cell_size > 0.0 {
-        t.cell_size * d
-    } else {
-        meso.domain.root_size / (1u64 << meso.mesh.level) as Real
-    };
-    if !same(cell, k.filter_width * k.diameter) {
-        return Err(mismatch(format!(
-            "its meso cells of {} d ({cell} m) differ from calibrate.filter_width = {} d",
-            cell / d,
-            k.filter_width
-        )));
-    }
-    if t.kernel != k.kernel || (t.kernel == "gaussian" && !same(t.kernel_width, k.kernel_width)) {
-        return Err(mismatch(format!(
-            "its kernel {:?} (width {} d) differs from calibrate.kernel {:?} (width {} d)",
-            t.kernel, t.kernel_width, k.kernel, k.kernel_width
-        )));
-    }
-    if t.closure != k.closure {
-        return Err(mismatch(format!(
-            "its closure {:?} differs from calibrate.closure {:?}",
-            t.closure, k.closure
-        )));
-    }
-    let rho_meso = t.fluid_density;
-    let rho = case.dlmfd.as_ref().map_or(Real::NAN, |d| d.fluid_density);
-    if !same(rho_meso, rho) {
-        return Err(mismatch(format!(
-            "its twel.fluid_density = {rho_meso} differs from this file's dlmfd.fluid_density = {rho}"
-        )));
-    }
-    Ok(())
-}
-
 /// Calibrate from the case file at `path`, writing into `out`; the micro runs'
 /// checkpoints and records in `plan`'s folder when given.
 pub fn run(
@@ -151,7 +67,10 @@ pub fn run(
         }
         .into());
     };
-    check_meso(&case, &file, path)?;
+    if let Some(mp) = meso_path(&case, path) {
+        let meso = crate::setup::load(&mp)?;
+        check_meso(&case, &file, &meso, &mp)?;
+    }
     let fp = filter(&case, &file)?;
     let law = closure(&k);
     let rho = case.dlmfd.as_ref().map_or(Real::NAN, |d| d.fluid_density);
