@@ -272,7 +272,7 @@ pub fn check_meso(case: &Case, file: &str, meso: &Case, path: &Path) -> Result<(
         return Err(mismatch(format!("{} has no [twel] table", path.display())));
     }
     let same = |a: Real, b: Real| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
-    let d = case::twel_check::reference_diameter(&meso).unwrap_or(Real::NAN);
+    let d = case::twel_check::reference_diameter(meso).unwrap_or(Real::NAN);
     if !same(d, k.diameter) {
         return Err(mismatch(format!(
             "its grains' diameter {d} ({}: twel.diameter or the [[dem.insert]] spheres) differs from calibrate.diameter = {}",
@@ -281,10 +281,10 @@ pub fn check_meso(case: &Case, file: &str, meso: &Case, path: &Path) -> Result<(
         )));
     }
     let nu = |c: &Case| c.flow.as_ref().map_or(Real::NAN, |f| f.nu);
-    if !same(nu(&meso), nu(case)) {
+    if !same(nu(meso), nu(case)) {
         return Err(mismatch(format!(
             "its flow.nu = {} differs from this file's {}",
-            nu(&meso),
+            nu(meso),
             nu(case)
         )));
     }
