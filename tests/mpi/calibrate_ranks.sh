@@ -9,7 +9,9 @@
 # it gives the same bytes once more. A free array
 # (tests/cases/good/calibrate_free.toml: 24 settling spheres colliding through
 # the DEM, 100 samples each, the correlation time fitted) gives the same table
-# on 1 and 2 ranks too.
+# on 1 and 2 ranks too, and again when stopped at step 150 on 1 rank and
+# resumed on 2 (the DLM/FD and DEM checkpoints: grains that crossed the
+# periodic sides are wrapped at the same steps as in the run straight through).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -37,3 +39,8 @@ mpirun --bind-to none --oversubscribe -n 2 "$BIN" calibrate "$FREE" --out "$tmp/
 grep -q "^t = " "$tmp/f1/calibration.toml" || { echo "FAIL: no correlation time fitted for the free array"; exit 1; }
 cmp "$tmp/f1/calibration.toml" "$tmp/f2/calibration.toml" || { echo "FAIL: the free array's table differs between 1 and 2 ranks"; diff "$tmp/f1/calibration.toml" "$tmp/f2/calibration.toml" || true; exit 1; }
 echo "calibrate $FREE: the same table on 1 and 2 ranks ($(grep -c '^t = ' "$tmp/f1/calibration.toml") bins with T)"
+"$BIN" calibrate "$FREE" --out "$tmp/f3" --checkpoint "$tmp/ck3" --stop-after-steps 150 > /dev/null 2>&1 && { echo "FAIL: --stop-after-steps 150 did not stop the free array"; exit 1; }
+ls "$tmp"/ck3/*.contacts.dem.ckpt > /dev/null || { echo "FAIL: no DEM checkpoint beside the stopped free array's"; exit 1; }
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" calibrate "$FREE" --out "$tmp/f3" --checkpoint "$tmp/ck3" > /dev/null
+cmp "$tmp/f1/calibration.toml" "$tmp/f3/calibration.toml" || { echo "FAIL: the free array stopped at step 150 and resumed on 2 ranks gives another table"; diff "$tmp/f1/calibration.toml" "$tmp/f3/calibration.toml" || true; exit 1; }
+echo "calibrate $FREE stopped at step 150 on 1 rank, resumed on 2: the same table"

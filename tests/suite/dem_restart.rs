@@ -1,6 +1,7 @@
 //! DEM checkpoint restart (reference: exact — a run restarted from a checkpoint must
-//! continue bit for bit like the uninterrupted run; `tests/mpi/dem_ranks.sh` also
-//! restarts a 1-rank checkpoint on 2 ranks).
+//! continue bit for bit like the uninterrupted run, in a closed box and in one
+//! periodic along x and y, where grains are wrapped into the box at the rebuilds;
+//! `tests/mpi/dem_ranks.sh` also restarts a 1-rank checkpoint on 2 ranks).
 
 use octograin::parallel::Comm;
 use octograin::run::dem::run_dem;
@@ -48,10 +49,27 @@ fn opts(out: &Path, restart: Option<PathBuf>) -> RunOptions {
 
 #[test]
 fn restart_continues_bit_for_bit() {
-    let out =
-        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("dem_restart_{}", std::process::id()));
+    restart_matches(CASE, "closed");
+}
+
+#[test]
+fn periodic_restart_continues_bit_for_bit() {
+    // thrown fast sideways, grains cross the periodic sides between rebuilds
+    let case = CASE
+        .replace(
+            "root_size = 0.01\n",
+            "root_size = 0.01\nperiodic = [true, true, false]\n",
+        )
+        .replace("velocity_jitter = 0.1", "velocity_jitter = 0.5");
+    assert!(case.contains("periodic") && case.contains("0.5\n"));
+    restart_matches(&case, "periodic");
+}
+
+fn restart_matches(case: &str, name: &str) {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dem_restart_{name}_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let c = octograin::setup::parse(CASE, "dem_restart.toml").unwrap();
+    let c = octograin::setup::parse(case, "dem_restart.toml").unwrap();
     let comm = Comm::Serial;
     let whole = run_dem(&comm, &c, &opts(&out, None)).unwrap();
     assert!(

@@ -5,24 +5,27 @@
 //! velocities are at the end of the step): what the next step needs is each grain's
 //! record (position, velocity, angular velocity, orientation, radius, mass,
 //! inertia, shape), its force and torque (the next opening kick uses them), its
-//! wall and wall-vertex histories, and the touching pairs' tangential histories. The file
-//! (`NAME_000042.dem.ckpt`, little-endian f64 words; ids as bit patterns) holds them
-//! gathered over ranks in global-id order, so any rank count reads it back:
+//! position at the last rebuild, its wall and wall-vertex histories, and the
+//! touching pairs' tangential histories. The file (`NAME_000042.dem.ckpt`,
+//! little-endian f64 words; ids as bit patterns) holds them gathered over ranks in
+//! global-id order, so any rank count reads it back:
 //!
 //! ```text
 //! [MAGIC, FORMAT, n, walls, histories, step, time, rebuilds]
-//! n × [record (domain::RECORD), f, t, wall histories (3 walls),
-//!      k, vertex histories (3 k)]
+//! n × [record (domain::RECORD), f, t, x at the last rebuild,
+//!      wall histories (3 walls), k, vertex histories (3 k)]
 //! histories × [gid a, gid b, shear]
 //! ```
 //!
 //! A restart rebuilds the engine from the case with these grains (the start-up
-//! overlap check is off: a checkpoint may be taken mid-impact), puts the state back
-//! and continues; without periodic axes the run continues bit for bit: the pair
-//! list is rebuilt at the restart (the Verlet skin then counts from there), which
-//! moves later rebuilds, but a listed pair that does not touch adds nothing and
-//! every sum has a fixed order (as between rank counts). Along periodic axes a
-//! rebuild also wraps grains into the box, so there a restart continues to rounding.
+//! overlap check is off: a checkpoint may be taken mid-impact) placed where they
+//! were at the last rebuild, so that the pair list, the periodic images, the
+//! wrapping into the box and the Verlet skin are those of the run that wrote it;
+//! then it puts the positions and the rest of the state back and continues bit for
+//! bit, periodic axes included (a rebuild wraps grains into the box: a wrap moved
+//! to another step would change the rounding of every later position). Format 1
+//! files (no rebuild positions) restart from a rebuild at the restart: bit for bit
+//! without periodic axes, to rounding along them.
 
 use std::path::{Path, PathBuf};
 
@@ -33,7 +36,9 @@ use io::DEM_CHECKPOINT_MAGIC as MAGIC;
 use math::Vec3;
 use parallel::Comm;
 
-const FORMAT: f64 = 1.0;
+const FORMAT: f64 = 2.0;
+/// The format before the rebuild positions were kept (still read).
+const FORMAT_1: f64 = 1.0;
 const HEADER: usize = 8;
 
 fn fail(path: &Path, why: String) -> DemError {
@@ -53,6 +58,7 @@ pub fn save(comm: &Comm, dem: &Dem, path: &Path) -> Result<(), DemError> {
         pack(&ps.get(i), &mut one);
         one.extend_from_slice(&ps.f[i]);
         one.extend_from_slice(&ps.t[i]);
+        one.extend_from_slice(dem.x_ref.get(i).unwrap_or(&ps.x[i]));
         for s in &ps.wall_shear[i * nw..(i + 1) * nw] {
             one.extend_from_slice(s);
         }
@@ -121,6 +127,8 @@ pub fn save(comm: &Comm, dem: &Dem, path: &Path) -> Result<(), DemError> {
 struct Saved {
     f: Vec3,
     t: Vec3,
+    /// the position at the last rebuild (None: a format 1 file)
+    x_ref: Option<Vec3>,
     wall: Vec<Vec3>,
     vertex: Vec<Vec3>,
 }
@@ -148,9 +156,11 @@ pub fn read(path: &Path) -> Result<Checkpoint, DemError> {
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
         .collect();
-    if w[0] != MAGIC || w[1] != FORMAT {
-        return Err(fail(path, "not a DEM checkpoint of format 1".into()));
+    if w[0] != MAGIC || !(w[1] == FORMAT || w[1] == FORMAT_1) {
+        return Err(fail(path, "not a DEM checkpoint of format 1 or 2".into()));
     }
+    // words of the rebuild position in a grain's saved state
+    let xr = if w[1] == FORMAT { 3 } else { 0 };
     let (n, nw, nh) = (w[2] as usize, w[3] as usize, w[4] as usize);
     let (step, time, rebuilds) = (w[5] as u64, w[6], w[7] as u64);
     let three =
@@ -160,18 +170,20 @@ pub fn read(path: &Path) -> Result<Checkpoint, DemError> {
     let mut at = HEADER;
     let short = || fail(path, "truncated".into());
     for _ in 0..n {
-        let fixed = RECORD + 6 + 3 * nw + 1;
+        let fixed = RECORD + 6 + xr + 3 * nw + 1;
         let r = w.get(at..at + fixed).ok_or_else(short)?;
         let p = unpack(&r[..RECORD]);
         let o = RECORD;
-        let k = r[o + 6 + 3 * nw] as usize;
+        let k = r[o + 6 + xr + 3 * nw] as usize;
         let vs = w.get(at + fixed..at + fixed + 3 * k).ok_or_else(short)?;
+        let ow = o + 6 + xr;
         saved.push((
             p.gid,
             Saved {
                 f: [r[o], r[o + 1], r[o + 2]],
                 t: [r[o + 3], r[o + 4], r[o + 5]],
-                wall: three(&r[o + 6..o + 6 + 3 * nw]),
+                x_ref: (xr == 3).then(|| [r[o + 6], r[o + 7], r[o + 8]]),
+                wall: three(&r[ow..ow + 3 * nw]),
                 vertex: three(vs),
             },
         ));
@@ -229,17 +241,39 @@ impl Dem {
                 "its grains use shapes the case does not define".into(),
             ));
         }
-        setup.particles = particles;
+        saved.sort_unstable_by_key(|s| s.0);
+        let at_rebuild = |gid: u64| {
+            let k = saved.binary_search_by_key(&gid, |s| s.0).ok()?;
+            saved[k].1.x_ref
+        };
+        // the grains where the last rebuild left them: the same list and images
+        setup.particles = particles
+            .iter()
+            .map(|p| Particle {
+                x: at_rebuild(p.gid).unwrap_or(p.x),
+                ..*p
+            })
+            .collect();
         setup.params.max_overlap = 1.0;
         let mut dem = Dem::new(comm, setup).map_err(|e| fail(path, e.to_string()))?;
         dem.rebuild_with(comm, hist);
-        saved.sort_unstable_by_key(|s| s.0);
+        let now: Vec<(u64, Vec3)> = {
+            let mut v: Vec<(u64, Vec3)> = particles.iter().map(|p| (p.gid, p.x)).collect();
+            v.sort_unstable_by_key(|p| p.0);
+            v
+        };
         let ps = &mut dem.particles;
         for i in 0..ps.n_owned {
             let k = saved
                 .binary_search_by_key(&ps.gid[i], |s| s.0)
                 .map_err(|_| fail(path, format!("grain {} is missing", ps.gid[i])))?;
             let s = &saved[k].1;
+            if s.x_ref.is_some() {
+                let j = now
+                    .binary_search_by_key(&ps.gid[i], |p| p.0)
+                    .map_err(|_| fail(path, format!("grain {} is missing", ps.gid[i])))?;
+                ps.x[i] = now[j].1;
+            }
             ps.f[i] = s.f;
             ps.t[i] = s.t;
             ps.wall_shear[i * nw..(i + 1) * nw].copy_from_slice(&s.wall);
