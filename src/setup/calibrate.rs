@@ -24,7 +24,8 @@
 //! and a settling sphere's drag balances the rest of its weight,
 //! F_d = (ρ_p − ρ_f) V_p g − ρ_f f V_p = ε (ρ_p − ρ_f) V_p g, which sets g from
 //! the closure's F_d at the asked Re (the homogeneous sedimentation of
-//! Yin & Koch 2007 and Uhlmann & Doychev 2014). The mixture's momentum is then
+//! Yin & Koch 2007 and Uhlmann & Doychev 2014), unless the run gives its own
+//! g (`gravity`: the spheres then settle at the Re that g gives). The mixture's momentum is then
 //! conserved; it starts as that of zero volume flux at the asked slip
 //! w = s/ε, (1 − φ)U_f + φV = 0, U_f − V = w: the fluid at U_f = φw and every
 //! sphere at V = −(1 − φ)w, so that the run starts near its settled state
@@ -172,7 +173,12 @@ pub fn arrays(case: &Case, file: &str) -> Result<Vec<ArrayRun>, CaseError> {
         let drag = 3.0 * PI * mu * d * law.f_hat(r.re, eps) * s;
         let free = r.motion == "free";
         let (body_force, gravity) = if free {
-            let g = drag / (eps * (k.density - rho) * vp);
+            // the run's own gravity, or the closure's at the asked Re
+            let g = if r.gravity > 0.0 {
+                r.gravity
+            } else {
+                drag / (eps * (k.density - rho) * vp)
+            };
             (phi * (k.density - rho) * g / rho, g)
         } else {
             (drag / (rho * (volume / n as Real - vp)), 0.0)

@@ -85,6 +85,11 @@ pub struct CalibrationRun {
     /// through `[dlmfd.contacts]`.
     #[serde(default = "fixed")]
     pub motion: String,
+    /// A free run's gravity (m/s², along −x) when given (> 0); `re` then only
+    /// sets the start's slip, and the spheres settle at the Re this gravity
+    /// gives. 0: the gravity the closure says gives `re`.
+    #[serde(default)]
+    pub gravity: Real,
 }
 
 fn density() -> Real {

@@ -152,6 +152,14 @@ pub fn calibrate(c: &Checker, k: &CalibrateSpec, case: &Case) -> Result<(), Case
             format!("{:?}", r.motion),
             None,
         )?;
+        c.ensure(
+            r.gravity.is_finite()
+                && (0.0..=1000.0).contains(&r.gravity)
+                && (r.gravity == 0.0 || r.motion == "free"),
+            &at("gravity"),
+            real(r.gravity),
+            Some(format!("motion = {:?}", r.motion)),
+        )?;
     }
     if k.runs.iter().any(|r| r.motion == "free") {
         free(c, k, case)?;

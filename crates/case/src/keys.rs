@@ -249,6 +249,7 @@ pub const KEYS: &[KeyDoc] = &[
     k("calibrate.runs[].re", "superficial Reynolds number the mean pressure gradient aims at (from the closure; the filtered Re is measured)", "required", "0 < re <= 1000"),
     k("calibrate.runs[].seed", "seed of the packing", "0 (the run's position in the list, from 1)", "0..=2^64-1"),
     k("calibrate.runs[].motion", "the spheres' motion: at rest, or settling along -x under the gravity that the closure says gives the asked Re, against the mean pressure gradient that carries their buoyant weight (flow.fixed_dt and [dlmfd.contacts] required)", "\"fixed\"", "\"fixed\" or \"free\""),
+    k("calibrate.runs[].gravity", "a free run's gravity along -x (m/s^2) instead of the closure's at re (re then sets only the start's slip; the spheres settle at the Re it gives)", "0 (from re)", "0 <= gravity <= 1000, free runs only"),
     k("run.steps", "adapt + solve steps (a flow, DEM or DLM/FD case: the most steps)", "1 (a DEM or DLM/FD case: no cap)", "1..=1000000"),
     k("run.dt", "time per step (s); moves the refine regions (not in a flow case: see flow.fixed_dt)", "0.1", "finite, > 0"),
     k("run.adapt_every", "adapt the mesh every N steps (not in a flow case: see flow.adapt.every)", "1", "1..=run.steps"),
