@@ -75,6 +75,10 @@ pub enum Command {
         /// checkpoint (0: run to the end).
         #[arg(long, value_name = "K", default_value_t = 0)]
         stop_after_steps: u64,
+        /// With --checkpoint: run again the arrays whose record was made by
+        /// other solver code (stale) instead of reporting them from it.
+        #[arg(long)]
+        rerun_stale: bool,
         /// Print the report as JSON on stdout.
         #[arg(long)]
         json: bool,

@@ -109,10 +109,14 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
             checkpoint,
             checkpoint_minutes,
             stop_after_steps,
+            rerun_stale,
             json,
         } => {
             if checkpoint.is_none() && stop_after_steps > 0 {
                 return Err(BadInput("--stop-after-steps needs --checkpoint DIR".into()).into());
+            }
+            if checkpoint.is_none() && rerun_stale {
+                return Err(BadInput("--rerun-stale needs --checkpoint DIR".into()).into());
             }
             let plan = checkpoint.map(|dir| octograin::studies::dlmfd::session::Checkpointing {
                 dir,
@@ -120,7 +124,7 @@ pub fn execute(comm: &Comm, cli: Cli) -> anyhow::Result<()> {
                 steps: 0,
                 stop_after: stop_after_steps,
                 from: None,
-                rerun_stale: false,
+                rerun_stale,
             });
             if let Some(p) = &plan {
                 p.check()?;

@@ -186,6 +186,19 @@ fn other_bad_input_exits_with_2_and_names_the_problem() {
         ran.stderr
     );
 
+    // a calibration's stale records are run again only where they are kept
+    let free = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/good/calibrate_free.toml"
+    );
+    let ran = octograin(&["calibrate", free, "--rerun-stale"]);
+    assert_eq!(ran.code, Some(2), "{}", ran.stderr);
+    assert!(
+        ran.stderr.contains("--rerun-stale needs --checkpoint DIR"),
+        "{}",
+        ran.stderr
+    );
+
     let ran = octograin(&["frobnicate"]);
     assert_eq!(ran.code, Some(2), "{}", ran.stderr);
 }
