@@ -77,7 +77,8 @@ pub fn build(case: &Case) -> Result<Built, Bad> {
     let r_all = spec
         .insert
         .iter()
-        .map(|i| bound_radius(i).map(|(_, hi)| hi))
+        .enumerate()
+        .map(|(k, i)| bound_radius(i, &format!("dem.insert[{k}]")).map(|(_, hi)| hi))
         .collect::<Result<Vec<_>, _>>()?
         .into_iter()
         .fold(0.0, Real::max);
@@ -241,14 +242,14 @@ fn walls(case: &Case, spec: &DemSpec) -> Result<(Vec<Plane>, Vec<usize>), Bad> {
 }
 
 /// The bounding radius range of the grains of `ins`: (smallest, largest).
-fn bound_radius(ins: &InsertSpec) -> Result<(Real, Real), Bad> {
+pub fn bound_radius(ins: &InsertSpec, table: &str) -> Result<(Real, Real), Bad> {
     match ins.shape {
         GrainShape::Sphere => {
             let (lo, hi) = radius_bounds(ins);
             Ok((lo, hi))
         }
         _ => {
-            let s = shape(ins, usize::MAX)?;
+            let s = shape(ins, table)?;
             let r = s.bounding_radius(0.0);
             Ok((r, r))
         }
@@ -274,8 +275,8 @@ fn radius_bounds(ins: &InsertSpec) -> (Real, Real) {
 }
 
 /// The shape of a non-spherical insertion (`k` names the table in errors).
-fn shape(ins: &InsertSpec, k: usize) -> Result<Shape, Bad> {
-    let at = |key: &str| format!("dem.insert[{}].{key}", if k == usize::MAX { 0 } else { k });
+fn shape(ins: &InsertSpec, table: &str) -> Result<Shape, Bad> {
+    let at = |key: &str| format!("{table}.{key}");
     let edge = || {
         ins.edge.ok_or_else(|| {
             bad(
@@ -321,13 +322,13 @@ fn shape(ins: &InsertSpec, k: usize) -> Result<Shape, Bad> {
 }
 
 /// Bounding spheres placed so far, hashed by cells of the largest diameter.
-struct Placed {
+pub struct Placed {
     cell: Real,
     map: HashMap<[i64; 3], Vec<(Vec3, Real)>>,
 }
 
 impl Placed {
-    fn new(cell: Real) -> Placed {
+    pub fn new(cell: Real) -> Placed {
         Placed {
             cell,
             map: HashMap::new(),
@@ -357,10 +358,21 @@ impl Placed {
         true
     }
 
-    fn add(&mut self, x: Vec3, r: Real) {
+    pub fn add(&mut self, x: Vec3, r: Real) {
         let k = self.key(x);
         self.map.entry(k).or_default().push((x, r));
     }
+}
+
+/// One grain an insertion table places: centre, velocity, orientation as
+/// drawn (before a body's principal frame), radius (a sphere's; a body's
+/// bounding one).
+#[derive(Clone, Copy, Debug)]
+pub struct Draw {
+    pub x: Vec3,
+    pub v: Vec3,
+    pub q: [Real; 4],
+    pub r: Real,
 }
 
 fn insert(
@@ -370,13 +382,39 @@ fn insert(
     k: usize,
     ins: &InsertSpec,
 ) -> Result<(), Bad> {
-    let at = |key: &str| format!("dem.insert[{k}].{key}");
-    let mut rng = rand::rngs::StdRng::seed_from_u64(spec.seed.wrapping_add(k as u64));
-    let sid = match ins.shape {
+    let (body, grains) = draws(placed, spec.seed, &format!("dem.insert[{k}]"), k, ins)?;
+    let sid = body.map(|s| setup.add_shape(s));
+    for g in grains {
+        match sid {
+            None => {
+                setup.add_sphere(g.x, g.v, g.r, ins.density);
+            }
+            Some(id) => {
+                setup.add_body(id, g.x, g.v, g.q, ins.density);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The grains of the insertion table `ins` (the `k`-th, `at` its key), clear
+/// of those in `placed` (which takes them), its random stream seeded
+/// `seed + k`; and its body's shape (None: spheres).
+pub fn draws(
+    placed: &mut Placed,
+    seed: u64,
+    at: &str,
+    k: usize,
+    ins: &InsertSpec,
+) -> Result<(Option<Shape>, Vec<Draw>), Bad> {
+    let table = at;
+    let at = |key: &str| format!("{table}.{key}");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed.wrapping_add(k as u64));
+    let body = match ins.shape {
         GrainShape::Sphere => None,
-        _ => Some(setup.add_shape(shape(ins, k)?)),
+        _ => Some(shape(ins, table)?),
     };
-    let (r_lo, r_hi) = bound_radius(ins)?;
+    let (r_lo, r_hi) = bound_radius(ins, table)?;
     let n = ins.count as usize;
     let radii: Vec<Real> = match ins.shape {
         GrainShape::Sphere => sphere_radii(ins, n, &mut rng)
@@ -456,6 +494,7 @@ fn insert(
         }
     };
     let _ = r_lo;
+    let mut out = Vec::with_capacity(n);
     for (j, x) in centres.into_iter().enumerate() {
         if ins.method == Placement::Lattice {
             placed.add(x, radii[j]);
@@ -469,20 +508,18 @@ fn insert(
                     0.0
                 }
         });
-        match sid {
-            None => {
-                setup.add_sphere(x, v, radii[j], ins.density);
-            }
-            Some(id) => {
-                let q = match ins.orientation {
-                    Orientation::Fixed => [1.0, 0.0, 0.0, 0.0],
-                    Orientation::Random => random_quaternion(&mut rng),
-                };
-                setup.add_body(id, x, v, q, ins.density);
-            }
-        }
+        let q = match (&body, ins.orientation) {
+            (Some(_), Orientation::Random) => random_quaternion(&mut rng),
+            _ => [1.0, 0.0, 0.0, 0.0],
+        };
+        out.push(Draw {
+            x,
+            v,
+            q,
+            r: radii[j],
+        });
     }
-    Ok(())
+    Ok((body, out))
 }
 
 /// A uniformly random rotation: a normalised 4-vector of standard normals.

@@ -25,7 +25,7 @@
 use dlmfd::coupling::check_particles;
 
 use crate::setup::flow as flow_setup;
-use case::{Case, CaseError, DlmfdSpec, MotionSpec, ParticleShape};
+use case::{Case, CaseError, DlmfdSpec, GrainShape, MotionSpec, ParticleShape, ParticleSpec};
 use dlmfd::{
     BoundaryLayer, DlmfdError, DlmfdParams, GapRefine, Motion, Particle, Setup, SurfaceRefine,
     Trajectory,
@@ -51,90 +51,167 @@ pub(crate) fn bad(
     }
 }
 
-/// The particles of `[[dlmfd.particles]]`, in file order (not yet checked
-/// against the domain or each other).
+/// The particles of `[[dlmfd.particles]]`, in file order, then those of
+/// `[[dlmfd.insert]]` (`inserted`); not yet checked against the domain or
+/// each other.
 pub fn particles(d: &DlmfdSpec, file: &str) -> Result<Vec<Particle>, CaseError> {
     let mut out = Vec::with_capacity(d.particles.len());
     for (k, ps) in d.particles.iter().enumerate() {
-        let at = |key: &str| format!("dlmfd.particles[{k}].{key}");
-        let size_key = at(ps.shape.size_key());
-        let missing = || CaseError::MissingKey {
-            file: file.to_string(),
-            line: None,
-            key: size_key.clone(),
-            allowed: format!(
-                "required for shape = \"{}\": {}",
-                ps.shape.name(),
-                case::keys::allowed(&size_key)
-            ),
-        };
-        let shape = match ps.shape {
-            ParticleShape::Sphere => Ok(Shape::Sphere),
-            ParticleShape::Cube => Shape::cube(ps.edge.ok_or_else(missing)?),
-            ParticleShape::Polyhedron => {
-                Shape::convex("polyhedron", ps.vertices.as_ref().ok_or_else(missing)?)
-            }
-            ParticleShape::Composite => {
-                Shape::composite("composite", ps.parts.as_ref().ok_or_else(missing)?)
-            }
-            ParticleShape::Spheroid => {
-                let (a, b) = spheroid_axes(
-                    ps.diameter.ok_or_else(missing)?,
-                    ps.aspect_ratio.ok_or_else(|| CaseError::MissingKey {
-                        file: file.to_string(),
-                        line: None,
-                        key: at("aspect_ratio"),
-                        allowed: format!(
-                            "required for shape = \"spheroid\": {}",
-                            case::keys::allowed(&at("aspect_ratio"))
-                        ),
-                    })?,
-                );
-                Shape::spheroid(a, b)
-            }
-        }
-        .map_err(|e| bad(file, size_key.clone(), "(this shape)", e.to_string()))?;
-        let motion = match ps.motion {
-            MotionSpec::Fixed => Motion::Fixed,
-            MotionSpec::Imposed => Motion::Imposed,
-            MotionSpec::Free => Motion::Free,
-        };
-        let mut p = match ps.shape {
-            ParticleShape::Sphere => {
-                let dia = ps.diameter.ok_or_else(missing)?;
-                Particle::sphere(dia, ps.density, ps.centre, motion)
-            }
-            _ => {
-                let mut p = Particle::sphere(0.0, ps.density, ps.centre, motion);
-                p.radius = shape.bounding_radius(0.0);
-                p.shape = shape;
-                p
-            }
-        };
-        p.orientation = if p.shape.is_sphere() {
-            ps.orientation
-        } else {
-            // the body frame is the principal one: turn the points as given
-            math::quat::compose(ps.orientation, p.shape.frame())
-        };
-        if motion == Motion::Imposed {
-            let tr = Trajectory {
-                velocity: ps.velocity,
-                omega: ps.omega,
-                amplitude: ps.amplitude,
-                angular_amplitude: ps.angular_amplitude,
-                frequency: ps.frequency,
-            };
-            p.velocity = tr.velocity_at(0.0);
-            p.omega = tr.omega_at(0.0);
-            p.trajectory = Some(tr);
-        } else {
-            p.velocity = ps.velocity;
-            p.omega = ps.omega;
-        }
-        out.push(p);
+        out.push(particle(ps, &format!("dlmfd.particles[{k}]"), file)?);
+    }
+    for (table, ps) in inserted(d, &out, file)? {
+        out.push(particle(&ps, &table, file)?);
     }
     Ok(out)
+}
+
+/// The free particles of `[[dlmfd.insert]]` as particle tables (with the key
+/// of the table each came from), placed clear of the `listed` particles and
+/// of each other as `[[dem.insert]]` places grains (`setup::dem::draws`).
+fn inserted(
+    d: &DlmfdSpec,
+    listed: &[Particle],
+    file: &str,
+) -> Result<Vec<(String, ParticleSpec)>, CaseError> {
+    if d.insert.is_empty() {
+        return Ok(Vec::new());
+    }
+    let fail = |b: super::dem::Bad| bad(file, b.key, b.value, b.allowed);
+    let mut r_all = listed
+        .iter()
+        .map(|p| p.bounding_radius())
+        .fold(0.0, Real::max);
+    for (k, ins) in d.insert.iter().enumerate() {
+        let (_, hi) = super::dem::bound_radius(ins, &format!("dlmfd.insert[{k}]")).map_err(fail)?;
+        r_all = r_all.max(hi);
+    }
+    let mut placed = super::dem::Placed::new(2.0 * r_all.max(1e-300));
+    for p in listed {
+        placed.add(p.centre, p.bounding_radius());
+    }
+    let mut out = Vec::new();
+    for (k, ins) in d.insert.iter().enumerate() {
+        let table = format!("dlmfd.insert[{k}]");
+        let (_, grains) = super::dem::draws(&mut placed, d.seed, &table, k, ins).map_err(fail)?;
+        let (shape, vertices) = match ins.shape {
+            GrainShape::Sphere => (ParticleShape::Sphere, None),
+            GrainShape::Cube => (ParticleShape::Cube, None),
+            GrainShape::Tetrahedron => (ParticleShape::Polyhedron, ins.edge.map(tetrahedron)),
+            GrainShape::Polyhedron => (ParticleShape::Polyhedron, ins.vertices.clone()),
+            GrainShape::Composite => (ParticleShape::Composite, None),
+        };
+        for g in grains {
+            out.push((
+                table.clone(),
+                ParticleSpec {
+                    shape,
+                    diameter: (shape == ParticleShape::Sphere).then_some(2.0 * g.r),
+                    aspect_ratio: None,
+                    edge: ins.edge.filter(|_| shape == ParticleShape::Cube),
+                    vertices: vertices.clone(),
+                    parts: ins.parts.clone(),
+                    density: ins.density,
+                    centre: g.x,
+                    orientation: g.q,
+                    velocity: g.v,
+                    omega: [0.0; 3],
+                    motion: MotionSpec::Free,
+                    amplitude: [0.0; 3],
+                    angular_amplitude: [0.0; 3],
+                    frequency: 0.0,
+                },
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// The regular tetrahedron of edge `e` about its centroid: alternate corners of
+/// the cube of edge e/√2.
+fn tetrahedron(e: Real) -> Vec<math::Vec3> {
+    let h = e / (2.0 * std::f64::consts::SQRT_2);
+    vec![[h, h, h], [h, -h, -h], [-h, h, -h], [-h, -h, h]]
+}
+
+/// One particle of `[[dlmfd.particles]]` (or of an insertion), `table` its key.
+fn particle(ps: &ParticleSpec, table: &str, file: &str) -> Result<Particle, CaseError> {
+    let at = |key: &str| format!("{table}.{key}");
+    let size_key = at(ps.shape.size_key());
+    let missing = || CaseError::MissingKey {
+        file: file.to_string(),
+        line: None,
+        key: size_key.clone(),
+        allowed: format!(
+            "required for shape = \"{}\": {}",
+            ps.shape.name(),
+            case::keys::allowed(&size_key)
+        ),
+    };
+    let shape = match ps.shape {
+        ParticleShape::Sphere => Ok(Shape::Sphere),
+        ParticleShape::Cube => Shape::cube(ps.edge.ok_or_else(missing)?),
+        ParticleShape::Polyhedron => {
+            Shape::convex("polyhedron", ps.vertices.as_ref().ok_or_else(missing)?)
+        }
+        ParticleShape::Composite => {
+            Shape::composite("composite", ps.parts.as_ref().ok_or_else(missing)?)
+        }
+        ParticleShape::Spheroid => {
+            let (a, b) = spheroid_axes(
+                ps.diameter.ok_or_else(missing)?,
+                ps.aspect_ratio.ok_or_else(|| CaseError::MissingKey {
+                    file: file.to_string(),
+                    line: None,
+                    key: at("aspect_ratio"),
+                    allowed: format!(
+                        "required for shape = \"spheroid\": {}",
+                        case::keys::allowed(&at("aspect_ratio"))
+                    ),
+                })?,
+            );
+            Shape::spheroid(a, b)
+        }
+    }
+    .map_err(|e| bad(file, size_key.clone(), "(this shape)", e.to_string()))?;
+    let motion = match ps.motion {
+        MotionSpec::Fixed => Motion::Fixed,
+        MotionSpec::Imposed => Motion::Imposed,
+        MotionSpec::Free => Motion::Free,
+    };
+    let mut p = match ps.shape {
+        ParticleShape::Sphere => {
+            let dia = ps.diameter.ok_or_else(missing)?;
+            Particle::sphere(dia, ps.density, ps.centre, motion)
+        }
+        _ => {
+            let mut p = Particle::sphere(0.0, ps.density, ps.centre, motion);
+            p.radius = shape.bounding_radius(0.0);
+            p.shape = shape;
+            p
+        }
+    };
+    p.orientation = if p.shape.is_sphere() {
+        ps.orientation
+    } else {
+        // the body frame is the principal one: turn the points as given
+        math::quat::compose(ps.orientation, p.shape.frame())
+    };
+    if motion == Motion::Imposed {
+        let tr = Trajectory {
+            velocity: ps.velocity,
+            omega: ps.omega,
+            amplitude: ps.amplitude,
+            angular_amplitude: ps.angular_amplitude,
+            frequency: ps.frequency,
+        };
+        p.velocity = tr.velocity_at(0.0);
+        p.omega = tr.omega_at(0.0);
+        p.trajectory = Some(tr);
+    } else {
+        p.velocity = ps.velocity;
+        p.omega = ps.omega;
+    }
+    Ok(p)
 }
 
 /// The semi-axes (a along body x, b across) of the spheroid of equal-volume
@@ -161,7 +238,27 @@ pub fn resolved_diameter(particles: &[Particle]) -> Real {
 
 /// The case's key for a refused particle (`check_particles`).
 pub fn particle_error(e: &DlmfdError, file: &str, d: &DlmfdSpec) -> CaseError {
-    let at = |k: usize, key: &str| format!("dlmfd.particles[{k}].{key}");
+    let at = |k: usize, key: &str| match k.checked_sub(d.particles.len()) {
+        None => format!("dlmfd.particles[{k}].{key}"),
+        // an inserted particle: its table's region
+        Some(mut j) => {
+            let table = d
+                .insert
+                .iter()
+                .position(|ins| {
+                    let here = j < ins.count as usize;
+                    j = j.saturating_sub(ins.count as usize);
+                    here
+                })
+                .unwrap_or(0);
+            let key = match key {
+                "centre" => "hi",
+                "diameter" => "radius",
+                other => other,
+            };
+            format!("dlmfd.insert[{table}].{key}")
+        }
+    };
     let (key, value) = match e {
         DlmfdError::Density { index, value } => (at(*index, "density"), format!("{value:?}")),
         DlmfdError::Size { index, value, .. } => {

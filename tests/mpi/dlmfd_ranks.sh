@@ -170,4 +170,11 @@ paste "$tmp/p1.txt" "$tmp/p2.txt" "$tmp/p3.txt" "$tmp/p4.txt" | sed -n 1,3p
 diff "$tmp/p1.txt" "$tmp/p2.txt" || { echo "FAIL: the periodic run differs between 1 and 2 ranks"; exit 1; }
 diff "$tmp/p1.txt" "$tmp/p3.txt" || { echo "FAIL: resumed on 2 ranks, the periodic run differs"; exit 1; }
 diff "$tmp/p1.txt" "$tmp/p4.txt" || { echo "FAIL: resumed on 1 rank, the periodic run differs"; exit 1; }
+# A short bed of inserted particles thrown onto an inlet, the DEM holding them
+# above it (tests/cases/good/dlmfd_bed_short.toml): the same bits on 1 and 2
+# ranks (reference: exact, as above).
+"$BIN" run tests/cases/good/dlmfd_bed_short.toml --json --no-progress --out "$tmp/b1" | runsum > "$tmp/b1.txt"
+mpirun --bind-to none --oversubscribe -n 2 "$BIN" run tests/cases/good/dlmfd_bed_short.toml --json --no-progress --out "$tmp/b2" | runsum > "$tmp/b2.txt"
+echo "run dlmfd_bed_short.toml, 1 rank vs 2 ranks:"; paste "$tmp/b1.txt" "$tmp/b2.txt" | sed -n 1,3p
+diff "$tmp/b1.txt" "$tmp/b2.txt" || { echo "FAIL: the short bed differs between 1 and 2 ranks"; exit 1; }
 echo "dlmfd_ranks: ok"

@@ -22,6 +22,7 @@ mod dlmfd_boundary_layer;
 mod dlmfd_constraint;
 mod dlmfd_free;
 mod dlmfd_imposed;
+mod dlmfd_insert;
 mod dlmfd_pair;
 mod dlmfd_periodic;
 mod dlmfd_restart;

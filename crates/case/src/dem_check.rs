@@ -5,7 +5,7 @@
 
 use super::checker::{list, real, Checker};
 use super::dem::{
-    ContactSpec, DemSpec, GrainShape, Model, Placement, RadiusDistribution, WallKind,
+    ContactSpec, DemSpec, GrainShape, InsertSpec, Model, Placement, RadiusDistribution, WallKind,
 };
 use super::error::CaseError;
 
@@ -159,121 +159,7 @@ pub fn dem(c: &Checker, d: &DemSpec, meso: bool) -> Result<(), CaseError> {
         ));
     }
     for (k, ins) in d.insert.iter().enumerate() {
-        let at = |key: &str| format!("dem.insert[{k}].{key}");
-        c.ensure(
-            (1..=MAX_COUNT).contains(&ins.count),
-            &at("count"),
-            ins.count,
-            None,
-        )?;
-        c.positive(&at("density"), ins.density)?;
-        c.finite3(&at("lo"), &ins.lo)?;
-        c.finite3(&at("hi"), &ins.hi)?;
-        c.ensure(
-            (0..3).all(|a| ins.lo[a] < ins.hi[a]),
-            &at("hi"),
-            list(&ins.hi),
-            Some(format!("lo = {}", list(&ins.lo))),
-        )?;
-        c.ensure(
-            ins.spacing.is_finite() && ins.spacing >= 0.0,
-            &at("spacing"),
-            real(ins.spacing),
-            None,
-        )?;
-        if ins.method == Placement::Random && c.index.contains(&at("spacing")) {
-            return Err(c.error(
-                c.index.line_of(&at("spacing")),
-                &at("spacing"),
-                real(ins.spacing),
-                "only for method = \"lattice\"".into(),
-            ));
-        }
-        c.finite3(&at("velocity"), &ins.velocity)?;
-        c.ensure(
-            ins.velocity_jitter.is_finite() && ins.velocity_jitter >= 0.0,
-            &at("velocity_jitter"),
-            real(ins.velocity_jitter),
-            None,
-        )?;
-        let sphere = ins.shape == GrainShape::Sphere;
-        let own: &[&str] = match ins.shape {
-            GrainShape::Sphere => &[
-                "radius",
-                "radius_distribution",
-                "radius_min",
-                "radius_max",
-                "radius_sigma",
-            ],
-            GrainShape::Cube | GrainShape::Tetrahedron => &["edge", "orientation"],
-            GrainShape::Polyhedron => &["vertices", "orientation"],
-            GrainShape::Composite => &["parts", "orientation"],
-        };
-        for key in [
-            "radius",
-            "radius_distribution",
-            "radius_min",
-            "radius_max",
-            "radius_sigma",
-            "edge",
-            "vertices",
-            "parts",
-            "orientation",
-        ] {
-            if c.index.contains(&at(key)) && !own.contains(&key) {
-                return Err(c.error(
-                    c.index.line_of(&at(key)),
-                    &at(key),
-                    "(set)",
-                    format!("shape = \"{}\" takes {}", ins.shape.name(), own.join(", ")),
-                ));
-            }
-        }
-        if let Some(e) = ins.edge {
-            c.positive(&at("edge"), e)?;
-        }
-        if sphere {
-            let dist = ins.radius_distribution;
-            let need: &[&str] = match dist {
-                RadiusDistribution::Constant => &["radius"],
-                RadiusDistribution::Uniform => &["radius_min", "radius_max"],
-                RadiusDistribution::Normal | RadiusDistribution::Lognormal => {
-                    &["radius", "radius_sigma"]
-                }
-            };
-            for key in need {
-                if !c.index.contains(&at(key)) {
-                    return Err(CaseError::MissingKey {
-                        file: c.file.to_string(),
-                        line: c.index.line_of(&at("radius_distribution")),
-                        key: at(key),
-                        allowed: format!(
-                            "required for radius_distribution = \"{}\": {}",
-                            format!("{dist:?}").to_lowercase(),
-                            super::keys::allowed(&at(key))
-                        ),
-                    });
-                }
-            }
-            for (key, v) in [
-                ("radius", ins.radius),
-                ("radius_min", ins.radius_min),
-                ("radius_max", ins.radius_max),
-                ("radius_sigma", ins.radius_sigma),
-            ] {
-                if let Some(v) = v {
-                    c.positive(&at(key), v)?;
-                }
-            }
-            if let (Some(lo), Some(hi)) = (ins.radius_min, ins.radius_max) {
-                c.ensure(
-                    lo <= hi,
-                    &at("radius_max"),
-                    real(hi),
-                    Some(format!("radius_min = {lo:?}")),
-                )?;
-            }
-        }
+        insert(c, &format!("dem.insert[{k}]"), ins)?;
     }
     Ok(())
 }
@@ -353,6 +239,127 @@ pub(crate) fn contact(c: &Checker, table: &str, s: &ContactSpec) -> Result<(), C
         ("tangential_damping", s.tangential_damping),
     ] {
         c.ensure(x.is_finite() && x >= 0.0, &at(key), real(x), None)?;
+    }
+    Ok(())
+}
+
+/// The keys of one insertion table, `at` its place (`dem.insert[2]`,
+/// `dlmfd.insert[0]`).
+pub fn insert(c: &Checker, at: &str, ins: &InsertSpec) -> Result<(), CaseError> {
+    let at = |key: &str| format!("{at}.{key}");
+    c.ensure(
+        (1..=MAX_COUNT).contains(&ins.count),
+        &at("count"),
+        ins.count,
+        None,
+    )?;
+    c.positive(&at("density"), ins.density)?;
+    c.finite3(&at("lo"), &ins.lo)?;
+    c.finite3(&at("hi"), &ins.hi)?;
+    c.ensure(
+        (0..3).all(|a| ins.lo[a] < ins.hi[a]),
+        &at("hi"),
+        list(&ins.hi),
+        Some(format!("lo = {}", list(&ins.lo))),
+    )?;
+    c.ensure(
+        ins.spacing.is_finite() && ins.spacing >= 0.0,
+        &at("spacing"),
+        real(ins.spacing),
+        None,
+    )?;
+    if ins.method == Placement::Random && c.index.contains(&at("spacing")) {
+        return Err(c.error(
+            c.index.line_of(&at("spacing")),
+            &at("spacing"),
+            real(ins.spacing),
+            "only for method = \"lattice\"".into(),
+        ));
+    }
+    c.finite3(&at("velocity"), &ins.velocity)?;
+    c.ensure(
+        ins.velocity_jitter.is_finite() && ins.velocity_jitter >= 0.0,
+        &at("velocity_jitter"),
+        real(ins.velocity_jitter),
+        None,
+    )?;
+    let sphere = ins.shape == GrainShape::Sphere;
+    let own: &[&str] = match ins.shape {
+        GrainShape::Sphere => &[
+            "radius",
+            "radius_distribution",
+            "radius_min",
+            "radius_max",
+            "radius_sigma",
+        ],
+        GrainShape::Cube | GrainShape::Tetrahedron => &["edge", "orientation"],
+        GrainShape::Polyhedron => &["vertices", "orientation"],
+        GrainShape::Composite => &["parts", "orientation"],
+    };
+    for key in [
+        "radius",
+        "radius_distribution",
+        "radius_min",
+        "radius_max",
+        "radius_sigma",
+        "edge",
+        "vertices",
+        "parts",
+        "orientation",
+    ] {
+        if c.index.contains(&at(key)) && !own.contains(&key) {
+            return Err(c.error(
+                c.index.line_of(&at(key)),
+                &at(key),
+                "(set)",
+                format!("shape = \"{}\" takes {}", ins.shape.name(), own.join(", ")),
+            ));
+        }
+    }
+    if let Some(e) = ins.edge {
+        c.positive(&at("edge"), e)?;
+    }
+    if sphere {
+        let dist = ins.radius_distribution;
+        let need: &[&str] = match dist {
+            RadiusDistribution::Constant => &["radius"],
+            RadiusDistribution::Uniform => &["radius_min", "radius_max"],
+            RadiusDistribution::Normal | RadiusDistribution::Lognormal => {
+                &["radius", "radius_sigma"]
+            }
+        };
+        for key in need {
+            if !c.index.contains(&at(key)) {
+                return Err(CaseError::MissingKey {
+                    file: c.file.to_string(),
+                    line: c.index.line_of(&at("radius_distribution")),
+                    key: at(key),
+                    allowed: format!(
+                        "required for radius_distribution = \"{}\": {}",
+                        format!("{dist:?}").to_lowercase(),
+                        super::keys::allowed(&at(key))
+                    ),
+                });
+            }
+        }
+        for (key, v) in [
+            ("radius", ins.radius),
+            ("radius_min", ins.radius_min),
+            ("radius_max", ins.radius_max),
+            ("radius_sigma", ins.radius_sigma),
+        ] {
+            if let Some(v) = v {
+                c.positive(&at(key), v)?;
+            }
+        }
+        if let (Some(lo), Some(hi)) = (ins.radius_min, ins.radius_max) {
+            c.ensure(
+                lo <= hi,
+                &at("radius_max"),
+                real(hi),
+                Some(format!("radius_min = {lo:?}")),
+            )?;
+        }
     }
     Ok(())
 }

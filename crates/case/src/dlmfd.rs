@@ -53,6 +53,12 @@ pub struct DlmfdSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contacts: Option<ContactsSpec>,
     pub particles: Vec<ParticleSpec>,
+    /// Free particles placed in a region (`[[dlmfd.insert]]`, the keys of
+    /// `[[dem.insert]]`), after the listed ones.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub insert: Vec<super::dem::InsertSpec>,
+    /// Seed of the insertions' random streams (one per table, seed + index).
+    pub seed: u64,
 }
 
 impl Default for DlmfdSpec {
@@ -71,6 +77,8 @@ impl Default for DlmfdSpec {
             wall_contact: WallContactSpec::default(),
             contacts: None,
             particles: Vec::new(),
+            insert: Vec::new(),
+            seed: 1,
         }
     }
 }

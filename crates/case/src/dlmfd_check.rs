@@ -135,7 +135,10 @@ pub fn dlmfd(c: &Checker, d: &DlmfdSpec, case: &Case) -> Result<(), CaseError> {
     if let Some(k) = &d.contacts {
         contacts(c, d, k)?;
     }
-    if d.particles.is_empty() && case.calibrate.is_none() {
+    for (k, ins) in d.insert.iter().enumerate() {
+        super::dem_check::insert(c, &format!("dlmfd.insert[{k}]"), ins)?;
+    }
+    if d.particles.is_empty() && d.insert.is_empty() && case.calibrate.is_none() {
         return Err(c.error(
             c.index.line_of("dlmfd"),
             "dlmfd.particles",

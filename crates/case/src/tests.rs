@@ -310,6 +310,8 @@ hi = [0.09, 0.09, 0.09]
 const FULL_DLMFD: &str = include_str!("../../../tests/cases/good/dlmfd_every_key.toml");
 /// Every `[dlmfd.contacts]` key written out (a good case too).
 const FULL_CONTACTS: &str = include_str!("../../../tests/cases/good/dlmfd_contacts_every_key.toml");
+/// Every `[[dlmfd.insert]]` key written out (a good case too).
+const FULL_INSERT: &str = include_str!("../../../tests/cases/good/dlmfd_insert_every_key.toml");
 /// Every `[twel]` key written out (a good case too).
 const FULL_TWEL: &str = include_str!("../../../tests/cases/good/twel_every_key.toml");
 /// Every `[calibrate]` key written out (a good case too).
@@ -325,6 +327,7 @@ fn every_schema_key_is_documented_and_every_documented_key_exists() {
         (FULL_DEM_SHAPES, "dem_shapes.toml"),
         (FULL_DLMFD, "dlmfd.toml"),
         (FULL_CONTACTS, "contacts.toml"),
+        (FULL_INSERT, "insert.toml"),
         (FULL_TWEL, "twel.toml"),
         (FULL_CALIBRATE, "calibrate.toml"),
     ] {

@@ -151,7 +151,10 @@ pub fn fluid_moments_all(comm: &Comm, flow: &Flow, parts: &[Particle]) -> Vec<(V
         .collect()
 }
 
-/// The planes a particle can touch: (a point, the inward normal) of each wall.
+/// The planes a particle can touch: (a point, the inward normal) of each
+/// bounded side: the walls, and the inlets and outflows too, which let the
+/// fluid through but not the particles (a fluidized bed's distributor plate,
+/// a screen at the top).
 pub fn contact_walls(flow: &Flow) -> Vec<(Vec3, Vec3)> {
     walls_of(flow.tree.domain(), &flow.bc)
 }
@@ -162,7 +165,7 @@ pub fn walls_of(d: &octree::Domain, bc: &flow::Boundaries) -> Vec<(Vec3, Vec3)> 
     let len = d.lengths();
     let mut out = Vec::new();
     for (s, w) in bc.sides.iter().enumerate() {
-        if matches!(w, Wall::NoSlip { .. } | Wall::FreeSlip) {
+        if !matches!(w, Wall::Periodic) {
             let a = s / 2;
             let mut x = lo;
             let mut n = [0.0; 3];
@@ -455,6 +458,27 @@ mod tests {
         p.shape = Shape::cube(1.0).unwrap();
         p.orientation = q;
         p
+    }
+
+    /// Reference: exact — a bed's box, periodic across x and y, blown through
+    /// the floor and open at the top: the particles meet two planes, the
+    /// inlet's z = 0 (normal up) and the outflow's z = 3 (normal down).
+    #[test]
+    fn inlets_and_outflows_stop_the_particles() {
+        let d = octree::Domain::new([1, 1, 3], [0.0; 3], 1.0, [true, true, false]).unwrap();
+        let mut bc = flow::Boundaries::walls(&d);
+        bc.sides[4] = Wall::Inlet {
+            velocity: [0.0, 0.0, 0.1],
+        };
+        bc.sides[5] = Wall::Outflow;
+        let w = walls_of(&d, &bc);
+        assert_eq!(
+            w,
+            vec![
+                ([0.0; 3], [0.0, 0.0, 1.0]),
+                ([0.0, 0.0, 3.0], [0.0, 0.0, -1.0])
+            ]
+        );
     }
 
     /// Reference: exact — a unit cube lying flat, sunk δ into the floor, is held

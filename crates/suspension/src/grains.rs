@@ -1,9 +1,10 @@
 //! The free DLM/FD particles as DEM grains: global id k for the k-th free particle,
 //! the same centre, velocities, orientation (the principal frame in both models),
 //! mass ρ_p V_p and principal inertia; a sphere's radius grown by half the
-//! roughness height (`params`). The walls are the domain's bounded sides that the
-//! DLM/FD particles touch (`dlmfd::motion::contact_walls`: no-slip and free-slip
-//! sides), moved inwards by half the roughness; the DEM's gravity is zero (the
+//! roughness height (`params`). The walls are the domain's bounded sides
+//! (`dlmfd::motion::contact_walls`: walls, and inlets and outflows, which stop
+//! the particles as a distributor plate or a screen does), moved inwards by
+//! half the roughness; the DEM's gravity is zero (the
 //! buoyant weight is in the held load). The DEM is periodic along the domain's
 //! periodic axes (`periodic_of`): it wraps a centre that crosses a periodic side
 //! as the DLM/FD does (`dlmfd::images`, the same formula) and puts the contacts
