@@ -302,15 +302,7 @@ pub fn run(
             }
         }
         session.finish(comm, &flow, &dl, driver(&history, &sampled))?;
-        // a finished run keeps its record: the DEM's state beside goes
-        let beside = suspension::checkpoint::path_beside(session.path());
-        if comm.is_root() && plan.is_some() && beside.is_file() {
-            std::fs::remove_file(&beside).map_err(|source| crate::Error::Fs {
-                path: beside.clone(),
-                what: "removing the finished run's contacts checkpoint",
-                source,
-            })?;
-        }
+        session.remove_contacts_beside(comm)?;
     }
     let view = seen(comm, &flow, &dl, fp, &file)?;
     let force = forces(&dl);

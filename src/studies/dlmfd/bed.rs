@@ -229,14 +229,7 @@ pub fn run(
         &dl,
         driver(&history, [wall, cell_steps, dlmfd_s]),
     )?;
-    let beside = suspension::checkpoint::path_beside(session.path());
-    if comm.is_root() && plan.is_some() && beside.is_file() {
-        std::fs::remove_file(&beside).map_err(|source| crate::Error::Fs {
-            path: beside.clone(),
-            what: "removing the finished run's contacts checkpoint",
-            source,
-        })?;
-    }
+    session.remove_contacts_beside(comm)?;
     let result = BedResult {
         n: dl.particles.len() as u64,
         cells: flow.tree.len() as u64,

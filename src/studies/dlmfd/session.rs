@@ -344,6 +344,21 @@ impl Session {
         Ok(())
     }
 
+    /// A finished run keeps its record, not the DEM's state that its
+    /// checkpoints carried beside them (`suspension::checkpoint`): remove it
+    /// (the root rank).
+    pub fn remove_contacts_beside(&self, comm: &Comm) -> Result<(), crate::Error> {
+        let beside = suspension::checkpoint::path_beside(&self.path);
+        if comm.is_root() && self.plan.is_some() && beside.is_file() {
+            std::fs::remove_file(&beside).map_err(|source| crate::Error::Fs {
+                path: beside.clone(),
+                what: "removing the finished run's contacts checkpoint",
+                source,
+            })?;
+        }
+        Ok(())
+    }
+
     /// The run is over: its last checkpoint, marked finished.
     pub fn finish(
         &mut self,
