@@ -15,6 +15,13 @@
 //! - the granular temperatures θ_x = ½ (var u_x + var u_y) (transverse) and
 //!   θ_z = var u_z (vertical) of the grains' velocities;
 //! - the horizontally averaged ε(z) of the cell layers;
+//! - the grains' vertical momentum balance over a window [t₀, t₁], which says
+//!   where the weight goes: with S = Σ_p (F_d − V_p∇p)_z the fluid's support
+//!   (held constant over each fluid step, so ∫S dt is a sum) and P = Σ m_p w_p,
+//!   the contacts' net force on the grains, the floor's alone since the
+//!   grain pairs' cancel, is F_c = (P₁ − P₀)/(t₁ − t₀) − S̄ + W A; a steady
+//!   bed has S̄ + F_c = W A, and Δp A = S̄ when the pressure read at the
+//!   grains is the one the fluid feels (model A: −∫ε∇p = Σ F_d);
 //! - Wen & Yu's (1966, AIChE J. 12:610) minimum fluidization velocity,
 //!   Re_mf = √(33.7² + 0.0408 Ar) − 33.7, Ar = ρ_f (ρ_p − ρ_f) g d³/μ².
 //!
@@ -138,6 +145,10 @@ pub struct Grains {
     pub theta_z: Real,
     pub volume: Real,
     pub weight_per_area: Real,
+    /// Σ m_p w_p (kg m/s)
+    pub momentum_z: Real,
+    /// ρ_f Σ V_p |g| (N)
+    pub buoyancy: Real,
 }
 
 impl Grains {
@@ -150,11 +161,14 @@ impl Grains {
         let var: [Real; 3] = std::array::from_fn(|a| mean(&|i| (ps.v[i][a] - v[a]).powi(2)));
         let g = math::vec3::norm(dem.params.gravity);
         let vp = |i: usize| PI * (2.0 * ps.radius[i]).powi(3) / 6.0;
+        let volume = reduce::sum_by(comm, n, vp);
         Grains {
             z_mean: mean(&|i| ps.x[i][2]),
             theta_x: 0.5 * (var[0] + var[1]),
             theta_z: var[2],
-            volume: reduce::sum_by(comm, n, vp),
+            volume,
+            momentum_z: reduce::sum_by(comm, n, |i| ps.mass[i] * ps.v[i][2]),
+            buoyancy: rho_f * volume * g,
             weight_per_area: reduce::sum_by(comm, n, |i| ps.mass[i] - rho_f * vp(i)) * g / area,
         }
     }
@@ -166,6 +180,43 @@ impl Grains {
     }
 }
 
+/// The grains' vertical momentum balance over a window (module text).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Balance {
+    /// (t, P) at the window's start and at its last step
+    start: Option<(Real, Real)>,
+    end: (Real, Real),
+    /// ∫ S dt over the window (N s)
+    support: Real,
+}
+
+impl Balance {
+    /// Take the step that ended at `t` after `dt`, with the grains' momentum
+    /// `p` and the fluid's support `s` held over it (the window starts at
+    /// the first step taken).
+    pub fn add(&mut self, t: Real, dt: Real, p: Real, s: Real) {
+        if self.start.is_none() {
+            self.start = Some((t, p));
+        } else {
+            self.support += s * dt;
+        }
+        self.end = (t, p);
+    }
+
+    /// (S̄, F_c) over the window (N); NaN before two steps.
+    pub fn means(&self, weight: Real) -> (Real, Real) {
+        let Some((t0, p0)) = self.start else {
+            return (Real::NAN, Real::NAN);
+        };
+        let span = self.end.0 - t0;
+        if span <= 0.0 {
+            return (Real::NAN, Real::NAN);
+        }
+        let s = self.support / span;
+        (s, (self.end.1 - p0) / span - s + weight)
+    }
+}
+
 /// What one variant measured: time series and window means.
 pub struct Variant {
     pub label: &'static str,
@@ -173,6 +224,9 @@ pub struct Variant {
     pub series: Vec<[Real; 5]>,
     pub dp: Real,
     pub weight: Real,
+    /// the window's mean support S̄ and floor force F_c per area (Pa)
+    pub support: Real,
+    pub floor: Real,
     pub height: Real,
     pub eps_bed: Real,
     pub theta_x: Real,
@@ -191,7 +245,31 @@ pub struct Variant {
 
 #[cfg(test)]
 mod tests {
-    use super::wen_yu;
+    use super::{wen_yu, Balance};
+
+    /// Reference: exact — a grain of mass m held still on the floor under a
+    /// support s < m g: F_c = m g − s; one whose support exceeds its weight
+    /// accelerates, P₁ − P₀ = (s − m g) T, and F_c = 0.
+    #[test]
+    fn the_balance_finds_the_floor_force() {
+        let (m, g, s, dt) = (2.0, 9.81, 12.0, 1e-3);
+        let mut b = Balance::default();
+        for k in 0..=100 {
+            b.add(k as f64 * dt, dt, 0.0, s);
+        }
+        let (sm, fc) = b.means(m * g);
+        assert!(
+            (sm - s).abs() < 1e-12 && (fc - (m * g - s)).abs() < 1e-12,
+            "{sm} {fc}"
+        );
+        let s = 25.0;
+        let mut b = Balance::default();
+        for k in 0..=100 {
+            b.add(k as f64 * dt, dt, (s - m * g) * k as f64 * dt, s);
+        }
+        let (_, fc) = b.means(m * g);
+        assert!(fc.abs() < 1e-10, "{fc}");
+    }
 
     /// Reference: Wen & Yu 1966 written out for glass beads (d = 1 mm,
     /// 2500 kg/m³) in water: Ar = 1000 · 1500 · 9.81 · 1e-9/1e-6 = 14 715,

@@ -27,7 +27,7 @@
 //! t = 0.5 s, the Δp gate over t ≥ 0.4 s.
 
 pub use super::bed::Variant;
-use super::bed::{self, Grains, Layers};
+use super::bed::{self, Balance, Grains, Layers};
 use crate::studies::report::{Figure, Report};
 use math::Real;
 use parallel::Comm;
@@ -116,6 +116,7 @@ pub fn run_text(
     let mut sums = [0.0; 6];
     let mut profile = vec![0.0; layers.n];
     let mut max_volume_defect: Real = 0.0;
+    let mut balance = Balance::default();
     while flow.t < t_end * (1.0 - 1e-12) {
         let st = meso.step(comm, &mut flow, &mut dem)?;
         max_volume_defect = max_volume_defect.max(st.volume_defect());
@@ -124,6 +125,8 @@ pub fn run_text(
         let (h, e) = g.bed(Z_FLOOR, area);
         series.push([flow.t, dp / weight, g.theta_x, g.theta_z, h / D]);
         if flow.t >= t_avg * (1.0 - 1e-12) {
+            let s = st.load_on_grains[2] - g.buoyancy;
+            balance.add(flow.t, st.dt, g.momentum_z, s);
             let eps = layers.means(comm, &bed::eps(&flow));
             for (s, v) in sums.iter_mut().zip([1.0, dp, h, e, g.theta_x, g.theta_z]) {
                 *s += v;
@@ -134,6 +137,7 @@ pub fn run_text(
         }
     }
     let n = sums[0].max(1.0);
+    let (support, floor) = balance.means(weight * area);
     let profile = profile
         .iter()
         .enumerate()
@@ -144,6 +148,8 @@ pub fn run_text(
         series,
         dp: sums[1] / n,
         weight,
+        support: support / area,
+        floor: floor / area,
         height: sums[2] / n,
         eps_bed: sums[3] / n,
         theta_x: sums[4] / n,
@@ -188,6 +194,24 @@ fn figures(name: &str, v: &Variant, gate: Real) -> Vec<Figure> {
             c,
             s,
             w,
+        ),
+        reported(
+            "fluid support S/A (Pa) vs buoyant weight per area",
+            v.support,
+            v.weight,
+            SOURCE_W,
+        ),
+        reported(
+            "floor contact force per area (Pa) vs buoyant weight per area",
+            v.floor,
+            v.weight,
+            SOURCE_W,
+        ),
+        reported(
+            "dp (Pa) vs fluid support S/A",
+            v.dp,
+            v.support,
+            "model A: -integral of eps grad p = sum F_d (reported)",
         ),
         reported("bed height H (d)", v.height / D, 20.0, SOURCE_RZ),
         reported("bed mean eps", v.eps_bed, 0.47, SOURCE_RZ),

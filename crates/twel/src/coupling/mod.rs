@@ -133,6 +133,9 @@ pub struct MesoStats {
     /// Σ_p F_d (stochastic part included) and Σ_cells f V, the force the fluid got
     pub drag_on_grains: Vec3,
     pub force_on_fluid: Vec3,
+    /// Σ_p of the load the grains held over the step: F_d − V_p∇p − ρ_f V_p g
+    /// (the DEM adds m_p g and the contacts), for a bed's momentum balance
+    pub load_on_grains: Vec3,
     /// the largest Re_p and Δt β/m_p of a grain (explicit drag: keep it below ~1)
     pub re_max: Real,
     pub drag_number: Real,
@@ -332,7 +335,7 @@ impl Meso {
             self.move_grains(comm, flow, dem, &own, &on_grain, &c_new, &mut st)
         })?;
 
-        self.figures(comm, flow, &own, &eps, &on_fluid, &mut st);
+        self.figures(comm, flow, &own, &eps, (&on_grain, &on_fluid), &mut st);
         Ok(st)
     }
 
@@ -563,13 +566,14 @@ impl Meso {
         flow: &Flow,
         own: &Owned,
         eps: &[Real],
-        on_fluid: &[Vec3],
+        (on_grain, on_fluid): (&[Vec3], &[Vec3]),
         st: &mut MesoStats,
     ) {
         let n = flow.n_own();
         for a in 0..3 {
             // model A: the fluid's share is −F_d, the grains' drag its opposite
             st.drag_on_grains[a] = -reduce::sum_by(comm, on_fluid.len(), |i| on_fluid[i][a]);
+            st.load_on_grains[a] = reduce::sum_by(comm, on_grain.len(), |i| on_grain[i][a]);
         }
         let lo = flow.mesh.layout.lo;
         st.fluid_volume = reduce::sum_by(comm, n, |l| eps[l] * flow.tree.cell_volume(lo + l));
