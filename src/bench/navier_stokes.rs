@@ -23,6 +23,9 @@ pub struct Record {
     pub cells_steps_per_s_per_core: f64,
     pub us_per_cell_per_step: f64,
     pub bytes_per_cell: f64,
+    /// bytes per cell by owner: the flow's fields, its face velocities, its
+    /// mesh lists and the multigrid hierarchies (global, over the cells)
+    pub bytes_by_part: Vec<(String, f64)>,
     pub stages: Vec<(String, f64)>,
     pub kinetic_energy: f64,
     pub max_divergence: f64,
@@ -132,7 +135,9 @@ pub fn measure_adaptive(
     });
     let threads = rayon::current_num_threads();
     let cores = (comm.size() * threads) as f64;
-    let bytes = bytes_per_cell(&flow);
+    let parts = bytes_by_part(&flow);
+    let bytes: usize = parts.iter().map(|p| p.1).sum();
+    let per_cell = |b: usize| comm.sum_u64(b as u64) as f64 / cells as f64;
     Ok(Record {
         mesh: name.into(),
         cells,
@@ -141,7 +146,11 @@ pub fn measure_adaptive(
         steps,
         cells_steps_per_s_per_core: cell_steps / wall / cores,
         us_per_cell_per_step: wall * cores * 1e6 / cell_steps,
-        bytes_per_cell: comm.sum_u64(bytes as u64) as f64 / cells as f64,
+        bytes_per_cell: per_cell(bytes),
+        bytes_by_part: parts
+            .iter()
+            .map(|&(name, b)| (name.to_string(), per_cell(b)))
+            .collect(),
         stages: flow
             .stages
             .names
@@ -157,10 +166,14 @@ pub fn measure_adaptive(
     })
 }
 
-/// Bytes held by the flow's arrays and its multigrid solvers on this rank.
-fn bytes_per_cell(flow: &Flow) -> usize {
+/// Bytes held by the flow's arrays and its multigrid solvers on this rank, by
+/// owner.
+fn bytes_by_part(flow: &Flow) -> Vec<(&'static str, usize)> {
     let nloc = flow.mesh.n_local();
     let fields = 8 * nloc * (3 + 1 + 1 + 3); // u, p, phi_mac, g
     let faces = flow.mesh.faces.len() * 8 + flow.mesh.bfaces.len() * 8; // uf, ubf
-    fields + faces + flow.mesh.bytes() + flow.solver_bytes()
+    let mut parts = vec![("fields", fields), ("face velocities", faces)];
+    parts.extend(flow.mesh.bytes_by_part());
+    parts.push(("multigrid", flow.solver_bytes()));
+    parts
 }

@@ -21,7 +21,7 @@ impl Hooks for Push {
         _abf: &mut [f64],
     ) -> Result<(), FlowError> {
         for (k, f) in m.faces.iter().enumerate() {
-            if f.axis == 0 {
+            if f.axis() == 0 {
                 af[k] += self.0;
             }
         }

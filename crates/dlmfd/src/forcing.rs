@@ -165,7 +165,7 @@ impl Forcing<'_> {
             let ug = self.solve_points(dt, sweep, viscous, &v, &target)?;
             let sf = self.cell_forcing(mesh, dt, &ug, &v, &parts);
             for (k, face) in mesh.faces.iter().enumerate() {
-                af[k] += mesh.value_at(k, &sf.f[face.axis as usize]);
+                af[k] += mesh.value_at(k, &sf.f[face.axis() as usize]);
             }
             // what the projection will give the cells: ũ + Δt f, or ũ + Δt C(af)
             if exact {

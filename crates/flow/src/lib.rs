@@ -13,6 +13,7 @@ pub mod hooks;
 pub mod initial;
 pub mod meso;
 pub mod operators;
+mod rows;
 pub mod solver;
 pub mod start;
 pub mod step;

@@ -9,12 +9,12 @@
 //! divergence of the projected face velocity is the multigrid residual: zero to the
 //! solver tolerance, on any mesh.
 
+use super::rows::{Csr, JumpRows};
 use math::{Real, Vec3, FACES};
 use multigrid::stencil::{moved_value, wall_gradient};
 use octree::{FaceList, Key, Tree, MAX_LEVEL};
 use parallel::{ghost, Comm, Exchange, Layout, Partition};
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// One sparse row: (cell, weight) pairs.
 type Row = Vec<(usize, Real)>;
@@ -22,18 +22,42 @@ type Row = Vec<(usize, Real)>;
 /// A boundary face entry in a cell's side list is tagged with this bit.
 const BOUNDARY: u32 = 1 << 31;
 
-/// An interior face in local indices.
+/// An interior face in local indices: its two cells, and its axis and row in
+/// the jump stencils packed into one word (12 bytes a face).
 #[derive(Clone, Copy, Debug)]
 pub struct FaceG {
     pub lo: u32,
     pub hi: u32,
-    pub axis: u8,
-    /// row of this face in the jump stencils, or `SAME_LEVEL`
-    pub jump_row: u32,
+    /// axis << 30 | jump row
+    tag: u32,
 }
 
 /// `FaceG::jump_row` of a face between two cells of one level.
-pub const SAME_LEVEL: u32 = u32::MAX;
+pub const SAME_LEVEL: u32 = (1 << 30) - 1;
+
+impl FaceG {
+    fn new(lo: u32, hi: u32, axis: u8, jump_row: u32) -> FaceG {
+        assert!(
+            axis < 3 && jump_row <= SAME_LEVEL,
+            "face axis {axis} or jump row {jump_row} past the packed range"
+        );
+        FaceG {
+            lo,
+            hi,
+            tag: (axis as u32) << 30 | jump_row,
+        }
+    }
+    /// The face's normal axis (0..3).
+    #[inline]
+    pub fn axis(&self) -> u8 {
+        (self.tag >> 30) as u8
+    }
+    /// Its row in the jump stencils, or `SAME_LEVEL`.
+    #[inline]
+    pub fn jump_row(&self) -> u32 {
+        self.tag & SAME_LEVEL
+    }
+}
 
 /// A boundary face of an owned cell: `face` is the side of the domain (0..6).
 #[derive(Clone, Copy, Debug)]
@@ -41,58 +65,6 @@ pub struct BoundaryFaceG {
     pub cell: u32,
     pub face: u8,
     pub area: Real,
-}
-
-/// Compressed rows of (local column, weight). Rows with the same weights, bit
-/// for bit, share them (`pat`): at level jumps they depend only on the jump's
-/// geometry, so a mesh holds a few thousand distinct rows whatever its size.
-#[derive(Clone, Debug, Default)]
-pub struct Csr {
-    pub off: Vec<u32>,
-    pub col: Vec<u32>,
-    /// per row: where its weights start in `w`
-    pub pat: Vec<u32>,
-    pub w: Vec<Real>,
-    /// the weights already kept, by their bits (while building)
-    seen: HashMap<Vec<u64>, u32>,
-}
-
-impl Csr {
-    fn push_row(&mut self, row: impl IntoIterator<Item = (u32, Real)>) {
-        if self.off.is_empty() {
-            self.off.push(0);
-        }
-        let start = self.col.len();
-        let mut bits = Vec::new();
-        let mut ws = Vec::new();
-        for (c, w) in row {
-            self.col.push(c);
-            bits.push(w.to_bits());
-            ws.push(w);
-        }
-        let at = *self.seen.entry(bits).or_insert_with(|| {
-            self.w.extend(&ws);
-            (self.w.len() - ws.len()) as u32
-        });
-        self.pat.push(at);
-        self.off.push(self.col.len() as u32);
-        debug_assert_eq!(self.col.len() - start, ws.len());
-    }
-    /// Drop what only the building needed.
-    fn finish(mut self) -> Csr {
-        self.seen = HashMap::new();
-        self
-    }
-    #[inline]
-    pub fn dot(&self, r: usize, x: &[Real]) -> Real {
-        let (a, b) = (self.off[r] as usize, self.off[r + 1] as usize);
-        let w = &self.w[self.pat[r] as usize..];
-        (a..b).map(|e| w[e - a] * x[self.col[e] as usize]).sum()
-    }
-    /// Bytes held.
-    pub fn bytes(&self) -> usize {
-        (self.off.len() + self.col.len() + self.pat.len()) * 4 + self.w.len() * 8
-    }
 }
 
 /// The flow's view of one tree and partition.
@@ -103,18 +75,20 @@ pub struct FlowMesh {
     pub level: Vec<u8>,
     size_of_level: [Real; MAX_LEVEL as usize + 1],
     pub faces: Vec<FaceG>,
-    /// ∂φ/∂n (n = +axis) on each face at a level jump (same-level faces need none)
-    pub grad: Csr,
-    /// φ at the centre of each face at a level jump
-    pub interp: Csr,
+    /// ∂φ/∂n (n = +axis) and φ at the centre of each face at a level jump
+    /// (same-level faces need neither)
+    jumps: JumpRows,
     pub bfaces: Vec<BoundaryFaceG>,
     /// outward ∂φ/∂n on each boundary face for a Dirichlet side, without the wall
     /// value's term (the multigrid's wall stencil); `bgrad_wall` multiplies φ_b
     pub bgrad: Csr,
     pub bgrad_wall: Vec<Real>,
-    /// per owned cell, per side 0..6: the faces on that side (interior index, or
-    /// BOUNDARY | boundary index)
-    side_off: Vec<u32>,
+    /// per owned cell, side by side 0..6, the faces on each side (interior
+    /// index, or BOUNDARY | boundary index): the cell's first entry in
+    /// `side_face`, and its sides' counts, four bits each (a side has one face,
+    /// or four at a jump to finer cells)
+    side_start: Vec<u32>,
+    side_count: Vec<u32>,
     side_face: Vec<u32>,
     /// the key of each local cell
     pub keys: Vec<Key>,
@@ -135,8 +109,7 @@ impl FlowMesh {
         };
         let all = FaceList::new(tree);
         let mut faces = Vec::new();
-        let mut grad = Csr::default();
-        let mut interp = Csr::default();
+        let mut jumps = JumpRows::default();
         for f in &all.interior {
             let (a, b, axis) = (f.lo as usize, f.hi as usize, f.axis as usize);
             if !owned(a) && !owned(b) {
@@ -173,16 +146,13 @@ impl FlowMesh {
             let jump_row = if f.jump == 0 {
                 SAME_LEVEL
             } else {
-                grad.push_row(g_row.into_iter().map(|(k, w)| (loc(k), w)));
-                interp.push_row(i_row.into_iter().map(|(k, w)| (loc(k), w)));
-                (grad.off.len() - 2) as u32
+                let local = |r: Row| -> Vec<(u32, Real)> {
+                    r.into_iter().map(|(k, w)| (loc(k), w)).collect()
+                };
+                jumps.push(&local(g_row), &local(i_row));
+                (jumps.len() - 1) as u32
             };
-            faces.push(FaceG {
-                lo: loc(a),
-                hi: loc(b),
-                axis: f.axis,
-                jump_row,
-            });
+            faces.push(FaceG::new(loc(a), loc(b), f.axis, jump_row));
             debug_assert_eq!(area, ha.min(hb).powi(2));
         }
         let mut bfaces = Vec::new();
@@ -205,7 +175,7 @@ impl FlowMesh {
         let n_own = hi - lo;
         let mut sides: Vec<Vec<u32>> = vec![Vec::new(); n_own * FACES];
         for (k, f) in faces.iter().enumerate() {
-            let a = f.axis as usize;
+            let a = f.axis() as usize;
             if (f.lo as usize) < n_own {
                 sides[f.lo as usize * FACES + 2 * a + 1].push(k as u32);
             }
@@ -216,12 +186,20 @@ impl FlowMesh {
         for (k, b) in bfaces.iter().enumerate() {
             sides[b.cell as usize * FACES + b.face as usize].push(BOUNDARY | k as u32);
         }
-        let mut side_off = vec![0u32];
+        let mut side_start = Vec::with_capacity(n_own + 1);
+        let mut side_count = Vec::with_capacity(n_own);
         let mut side_face = Vec::new();
-        for s in sides {
-            side_face.extend(s);
-            side_off.push(side_face.len() as u32);
+        for cell in sides.chunks_exact(FACES) {
+            side_start.push(side_face.len() as u32);
+            let mut packed = 0u32;
+            for (q, s) in cell.iter().enumerate() {
+                assert!(s.len() < 16, "{} faces on one side of a cell", s.len());
+                packed |= (s.len() as u32) << (4 * q);
+                side_face.extend(s);
+            }
+            side_count.push(packed);
         }
+        side_start.push(side_face.len() as u32);
         let nloc = layout.n_local();
         FlowMesh {
             revision: tree.revision(),
@@ -235,12 +213,12 @@ impl FlowMesh {
             layout,
             exchange,
             faces,
-            grad: grad.finish(),
-            interp: interp.finish(),
+            jumps: jumps.finish(),
             bfaces,
             bgrad: bgrad.finish(),
             bgrad_wall,
-            side_off,
+            side_start,
+            side_count,
             side_face,
         }
     }
@@ -283,8 +261,10 @@ impl FlowMesh {
     /// The faces on side `s` of owned cell `i`.
     #[inline]
     pub fn side(&self, i: usize, s: usize) -> &[u32] {
-        let r = i * FACES + s;
-        &self.side_face[self.side_off[r] as usize..self.side_off[r + 1] as usize]
+        let c = self.side_count[i];
+        let before: u32 = (0..s).map(|q| (c >> (4 * q)) & 15).sum();
+        let a = (self.side_start[i] + before) as usize;
+        &self.side_face[a..a + ((c >> (4 * s)) & 15) as usize]
     }
 
     /// The cells across side `s` of owned cell `i` (one, or four finer), or None
@@ -346,10 +326,10 @@ impl FlowMesh {
     #[inline]
     pub fn grad_at(&self, k: usize, phi: &[Real]) -> Real {
         let f = &self.faces[k];
-        if f.jump_row == SAME_LEVEL {
+        if f.jump_row() == SAME_LEVEL {
             (phi[f.hi as usize] - phi[f.lo as usize]) / self.h(f.lo as usize)
         } else {
-            self.grad.dot(f.jump_row as usize, phi)
+            self.jumps.grad(f.jump_row() as usize, phi)
         }
     }
 
@@ -357,24 +337,40 @@ impl FlowMesh {
     #[inline]
     pub fn value_at(&self, k: usize, phi: &[Real]) -> Real {
         let f = &self.faces[k];
-        if f.jump_row == SAME_LEVEL {
+        if f.jump_row() == SAME_LEVEL {
             0.5 * (phi[f.lo as usize] + phi[f.hi as usize])
         } else {
-            self.interp.dot(f.jump_row as usize, phi)
+            self.jumps.value(f.jump_row() as usize, phi)
         }
     }
 
     /// Bytes of this mesh's lists.
     pub fn bytes(&self) -> usize {
-        self.faces.len() * std::mem::size_of::<FaceG>()
-            + self.grad.bytes()
-            + self.interp.bytes()
-            + self.bgrad.bytes()
-            + self.bfaces.len() * std::mem::size_of::<BoundaryFaceG>()
-            + self.side_face.len() * 4
-            + self.side_off.len() * 4
-            + self.level.len() * (1 + 8 + 24)
-            + self.layout.ghosts.len() * 8
+        self.bytes_by_part().iter().map(|p| p.1).sum()
+    }
+
+    /// Bytes of this mesh's lists, by list.
+    pub fn bytes_by_part(&self) -> [(&'static str, usize); 6] {
+        use std::mem::size_of;
+        [
+            ("faces", self.faces.len() * size_of::<FaceG>()),
+            ("jump rows", self.jumps.bytes()),
+            (
+                "boundary faces",
+                self.bgrad.bytes()
+                    + self.bgrad_wall.len() * 8
+                    + self.bfaces.len() * size_of::<BoundaryFaceG>(),
+            ),
+            (
+                "faces by side",
+                (self.side_face.len() + self.side_start.len() + self.side_count.len()) * 4,
+            ),
+            (
+                "levels, keys, centres",
+                self.level.len() * (1 + size_of::<Key>() + size_of::<Vec3>()),
+            ),
+            ("ghost list", self.layout.ghosts.len() * 8),
+        ]
     }
 
     /// ∂φ/∂n on every interior face.

@@ -33,7 +33,7 @@ impl Hooks for DragHook<'_> {
     ) -> Result<(), FlowError> {
         let m = at.mesh;
         for (k, f) in m.faces.iter().enumerate() {
-            af[k] = m.value_at(k, &self.accel[f.axis as usize]);
+            af[k] = m.value_at(k, &self.accel[f.axis() as usize]);
         }
         for (b, bf) in m.bfaces.iter().enumerate() {
             let x = m.side_centre(bf.cell as usize, bf.face as usize);
