@@ -56,27 +56,6 @@ fn as_atomic(x: &mut [Real]) -> &[AtomicU64] {
     unsafe { &*(x as *mut [Real] as *const [AtomicU64]) }
 }
 
-/// Σ_e w_e x[col_e] of one sparse row, in four interleaved partial sums: the rows
-/// at level jumps (15–30 entries with the tangential corrections) were one chain
-/// of dependent additions, each waiting on its gather, and took two thirds of the
-/// smoother's time. The order is fixed by the row alone, so the bits do not depend
-/// on threads or ranks.
-#[inline]
-fn sparse_dot<X: Values + ?Sized>(col: &[u32], w: &[Real], x: &X) -> Real {
-    let mut acc = [0.0; 4];
-    let (c4, w4) = (col.chunks_exact(4), w.chunks_exact(4));
-    let (cr, wr) = (c4.remainder(), w4.remainder());
-    for (c, w) in c4.zip(w4) {
-        for q in 0..4 {
-            acc[q] += w[q] * x.at(c[q] as usize);
-        }
-    }
-    for (q, (&c, &w)) in cr.iter().zip(wr).enumerate() {
-        acc[q] += w * x.at(c as usize);
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
 impl Level {
     /// Σ_{j≠i} a_ij x_j for owned cell i.
     #[inline]
@@ -104,10 +83,7 @@ impl Level {
             }
             s
         } else {
-            let k = (k - SPARSE) as usize;
-            let (a, b) = (self.irr_off[k] as usize, self.irr_off[k + 1] as usize);
-            let p = self.irr_pat[k] as usize;
-            sparse_dot(&self.irr_col[a..b], &self.irr_coef[p..p + (b - a)], x)
+            self.sparse.dot((k - SPARSE) as usize, |j| x.at(j))
         }
     }
 

@@ -8,6 +8,7 @@
 //! faces) keep six neighbour indices and coefficients, cells at level jumps a
 //! compressed sparse row.
 
+use super::sparse::Sparse;
 use super::stencil::{row, Row, Side};
 use math::{Real, Vec3, FACES};
 use octree::{Key, Tree, MAX_LEVEL};
@@ -59,12 +60,8 @@ pub struct Level {
     pub(super) coef: Vec<[Real; FACES]>,
     pub(super) coef1: Vec<Real>,
     pub(super) lambda: Real,
-    /// sparse row k: columns `irr_col[irr_off[k]..irr_off[k + 1]]`, coefficients
-    /// as many from `irr_coef[irr_pat[k]..]` (shared between equal rows)
-    pub(super) irr_off: Vec<u32>,
-    pub(super) irr_col: Vec<u32>,
-    pub(super) irr_pat: Vec<u32>,
-    pub(super) irr_coef: Vec<Real>,
+    /// the sparse rows (`row_kind − SPARSE` indexes them)
+    pub(super) sparse: Sparse,
     /// per colour: the rows of the cells updated in place
     pub(super) safe: [Range<usize>; 2],
     /// per colour: the rows of the cells that touch their own colour
@@ -118,9 +115,9 @@ impl Level {
     pub fn row_counts(&self) -> Rows {
         let mut out = Rows {
             deferred: self.deferred[0].len() + self.deferred[1].len(),
-            sparse: self.irr_off.len() - 1,
-            sparse_entries: self.irr_col.len(),
-            distinct_coefficients: self.coef1.len() + self.coef.len() + self.irr_coef.len(),
+            sparse: self.sparse.rows(),
+            sparse_entries: self.sparse.entries(),
+            distinct_coefficients: self.coef1.len() + self.coef.len() + self.sparse.distinct(),
             ..Default::default()
         };
         for &k in &self.rows.kind {
@@ -142,10 +139,7 @@ impl Level {
             + self.pos.len() * 4
             + self.coef.len() * size_of::<[Real; FACES]>()
             + self.coef1.len() * size_of::<Real>()
-            + self.irr_off.len() * 4
-            + self.irr_col.len() * 4
-            + self.irr_pat.len() * 4
-            + self.irr_coef.len() * 8
+            + self.sparse.bytes()
             + self.restrict_off.len() * 4
             + self.restrict_src.len() * 4
             + self.parent.len() * 5
@@ -338,10 +332,7 @@ fn level_from_rows(
         coef: Vec::new(),
         coef1: Vec::new(),
         lambda,
-        irr_off: vec![0],
-        irr_col: Vec::new(),
-        irr_pat: Vec::new(),
-        irr_coef: Vec::new(),
+        sparse: Sparse::default(),
         safe: [0..0, 0..0],
         deferred: [0..0, 0..0],
         restrict_off: Vec::new(),
@@ -358,7 +349,6 @@ fn level_from_rows(
     // the distinct coefficient sets, by their bits
     let mut iso_of: HashMap<u64, u32> = HashMap::new();
     let mut reg_of: HashMap<[u64; FACES], u32> = HashMap::new();
-    let mut pat_of: HashMap<Vec<u64>, u32> = HashMap::new();
     // each row's kind, and its class: 0, 1 in place by colour, 2, 3 deferred
     let mut kinds: Vec<u32> = Vec::with_capacity(hi - lo);
     let mut class: Vec<u8> = Vec::with_capacity(hi - lo);
@@ -384,15 +374,10 @@ fn level_from_rows(
             });
             kinds.push(at);
         } else {
-            kinds.push(SPARSE + (lev.irr_off.len() - 1) as u32);
-            lev.irr_col.extend(rw.entries.iter().map(|e| loc(e.0)));
-            lev.irr_off.push(lev.irr_col.len() as u32);
-            let bits: Vec<u64> = rw.entries.iter().map(|e| e.1.to_bits()).collect();
-            let at = *pat_of.entry(bits).or_insert_with(|| {
-                lev.irr_coef.extend(rw.entries.iter().map(|e| e.1));
-                (lev.irr_coef.len() - rw.entries.len()) as u32
-            });
-            lev.irr_pat.push(at);
+            kinds.push(SPARSE + lev.sparse.rows() as u32);
+            let col: Vec<u32> = rw.entries.iter().map(|e| loc(e.0)).collect();
+            let coef: Vec<Real> = rw.entries.iter().map(|e| e.1).collect();
+            lev.sparse.push(&col, &coef);
         }
         if li == 0 {
             for &(x, c) in &rw.dirichlet {
@@ -440,6 +425,7 @@ fn level_from_rows(
     }
     lev.layout = layout;
     lev.exchange = exchange;
+    lev.sparse.finish();
     lev
 }
 

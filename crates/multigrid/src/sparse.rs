@@ -1,0 +1,165 @@
+//! The sparse rows of a level (cells at level jumps, second-order walls) in
+//! compact storage. A row's columns are local cells near it, so most rows keep
+//! their smallest column and the others as 16-bit offsets from it (2 bytes an
+//! entry instead of 4); a row whose columns spread wider (across a far Morton
+//! boundary, or into the ghost layer) keeps them whole. Rows with the same
+//! coefficients, bit for bit, share them: at level jumps they depend only on
+//! the jump's geometry.
+//!
+//! The dot product sums in four interleaved partial sums, so that a row's
+//! gathers do not wait on each other (rows at level jumps have 15–30 entries
+//! with the tangential corrections): the order is fixed by the row alone, the
+//! same for both storages, so the bits do not depend on threads, ranks or
+//! which storage a row has.
+
+use math::Real;
+use std::collections::HashMap;
+
+/// `start` with this bit: the row's columns are whole, in `wide`.
+const WIDE: u32 = 1 << 31;
+
+#[derive(Clone, Debug, Default)]
+pub(super) struct Sparse {
+    /// per row: where its columns start in `narrow`, or in `wide` (`WIDE` set)
+    start: Vec<u32>,
+    /// per row: its smallest column (a narrow row's offsets are from it)
+    base: Vec<u32>,
+    len: Vec<u8>,
+    /// per row: where its coefficients start in `coef`
+    pat: Vec<u32>,
+    narrow: Vec<u16>,
+    wide: Vec<u32>,
+    coef: Vec<Real>,
+    /// the coefficient lists already kept, by their bits (while building)
+    seen: HashMap<Vec<u64>, u32>,
+}
+
+impl Sparse {
+    /// Add the row of local columns `col` and coefficients `coef`.
+    pub(super) fn push(&mut self, col: &[u32], coef: &[Real]) {
+        assert!(
+            col.len() == coef.len() && col.len() <= u8::MAX as usize,
+            "a sparse row of {} columns and {} coefficients",
+            col.len(),
+            coef.len()
+        );
+        let base = col.iter().copied().min().unwrap_or(0);
+        let narrow = col.iter().all(|&c| c - base <= u16::MAX as u32);
+        if narrow {
+            self.start.push(self.narrow.len() as u32);
+            self.narrow.extend(col.iter().map(|&c| (c - base) as u16));
+        } else {
+            self.start.push(WIDE | self.wide.len() as u32);
+            self.wide.extend_from_slice(col);
+        }
+        self.base.push(base);
+        self.len.push(col.len() as u8);
+        let bits: Vec<u64> = coef.iter().map(|c| c.to_bits()).collect();
+        let at = *self.seen.entry(bits).or_insert_with(|| {
+            self.coef.extend_from_slice(coef);
+            (self.coef.len() - coef.len()) as u32
+        });
+        self.pat.push(at);
+    }
+
+    /// Drop what only the building needed.
+    pub(super) fn finish(&mut self) {
+        self.seen = HashMap::new();
+    }
+
+    /// Rows kept.
+    pub(super) fn rows(&self) -> usize {
+        self.start.len()
+    }
+    /// Entries over all rows.
+    pub(super) fn entries(&self) -> usize {
+        self.narrow.len() + self.wide.len()
+    }
+    /// Distinct coefficients kept.
+    pub(super) fn distinct(&self) -> usize {
+        self.coef.len()
+    }
+    pub(super) fn bytes(&self) -> usize {
+        self.rows() * (4 + 4 + 1 + 4)
+            + self.narrow.len() * 2
+            + self.wide.len() * 4
+            + self.coef.len() * 8
+    }
+
+    /// Σ_e a_e x(col_e) of row `k`, `x` reading a local cell's value.
+    #[inline]
+    pub(super) fn dot(&self, k: usize, x: impl Fn(usize) -> Real) -> Real {
+        let n = self.len[k] as usize;
+        let s = self.start[k];
+        let w = &self.coef[self.pat[k] as usize..][..n];
+        if s & WIDE == 0 {
+            let base = self.base[k] as usize;
+            let c = &self.narrow[s as usize..][..n];
+            four_way(c, w, |o| base + o as usize, x)
+        } else {
+            let s = (s & !WIDE) as usize;
+            four_way(&self.wide[s..s + n], w, |c| c as usize, x)
+        }
+    }
+}
+
+/// Σ w_e x(idx(col_e)) in four partial sums: entry e goes to sum e mod 4.
+#[inline(always)]
+fn four_way<T: Copy>(
+    col: &[T],
+    w: &[Real],
+    idx: impl Fn(T) -> usize,
+    x: impl Fn(usize) -> Real,
+) -> Real {
+    let mut acc = [0.0; 4];
+    let (c4, w4) = (col.chunks_exact(4), w.chunks_exact(4));
+    let (cr, wr) = (c4.remainder(), w4.remainder());
+    for (c, w) in c4.zip(w4) {
+        for q in 0..4 {
+            acc[q] += w[q] * x(idx(c[q]));
+        }
+    }
+    for (q, (&c, &w)) in cr.iter().zip(wr).enumerate() {
+        acc[q] += w * x(idx(c));
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reference: exact — both storages give the four-way sum of the row's
+    /// own (column, coefficient) list, bit for bit, and equal coefficient
+    /// lists are kept once.
+    #[test]
+    fn narrow_and_wide_rows_give_the_same_sums() {
+        let x: Vec<Real> = (0..200_000)
+            .map(|i| (0.001 * i as Real).sin() + 1e-3 * i as Real)
+            .collect();
+        let reference = |col: &[u32], w: &[Real]| -> Real {
+            let mut acc = [0.0; 4];
+            for (e, (&c, &w)) in col.iter().zip(w).enumerate() {
+                acc[e % 4] += w * x[c as usize];
+            }
+            (acc[0] + acc[1]) + (acc[2] + acc[3])
+        };
+        let w: Vec<Real> = (0..7).map(|e| 1.0 / (e as Real + 3.0) - 0.2).collect();
+        let near = [1000u32, 1001, 999 + 64, 1200, 1003, 1004, 60_000];
+        let far = [1000u32, 1001, 150_000, 999, 1003, 1004, 7];
+        let unsorted = [1005u32, 1000, 1010];
+        let mut s = Sparse::default();
+        s.push(&near, &w);
+        s.push(&far, &w);
+        s.push(&unsorted, &w[..3]);
+        s.finish();
+        let at = |j: usize| x[j];
+        assert_eq!(s.dot(0, at).to_bits(), reference(&near, &w).to_bits());
+        assert_eq!(s.dot(1, at).to_bits(), reference(&far, &w).to_bits());
+        assert_eq!(
+            s.dot(2, at).to_bits(),
+            reference(&unsorted, &w[..3]).to_bits()
+        );
+        assert_eq!((s.narrow.len(), s.wide.len(), s.distinct()), (10, 7, 10));
+    }
+}
