@@ -11,9 +11,12 @@
 //!   the value either in the same order or with the gradient's last column
 //!   first (a face whose fine cell is on its low side), and its dot product
 //!   reads them in its own order, so each sum is the same sequence of
-//!   additions, hence the same bits, as with a column list of its own.
+//!   additions, hence the same bits, as with a column list of its own. The
+//!   columns are kept as the multigrid keeps its sparse rows'
+//!   (`multigrid::sparse::Columns`: 16-bit offsets where they fit).
 
 use math::Real;
+use multigrid::sparse::{Columns, RowColumns};
 use std::collections::HashMap;
 
 /// Weight lists kept once per distinct list (by their bits).
@@ -88,8 +91,7 @@ const ROTATED: u32 = 1 << 31;
 /// The gradient and value rows of the faces at level jumps (module text).
 #[derive(Clone, Debug, Default)]
 pub struct JumpRows {
-    off: Vec<u32>,
-    col: Vec<u32>,
+    col: Columns,
     grad: Weights,
     value: Weights,
 }
@@ -98,9 +100,6 @@ impl JumpRows {
     /// Add the rows of one face: `grad` and `value` must list the same
     /// columns, in the same order or with `grad`'s last one first.
     pub fn push(&mut self, grad: &[(u32, Real)], value: &[(u32, Real)]) {
-        if self.off.is_empty() {
-            self.off.push(0);
-        }
         let n = grad.len();
         let same = grad.iter().zip(value).all(|(g, v)| g.0 == v.0);
         let rotated = !same
@@ -114,8 +113,7 @@ impl JumpRows {
             value.len() == n && (same || rotated),
             "a jump face's value row reads other cells than its gradient row"
         );
-        self.col.extend(grad.iter().map(|e| e.0));
-        self.off.push(self.col.len() as u32);
+        self.col.push(&grad.iter().map(|e| e.0).collect::<Vec<_>>());
         self.grad
             .push(&grad.iter().map(|e| e.1).collect::<Vec<_>>());
         self.value
@@ -132,34 +130,47 @@ impl JumpRows {
     }
     /// Rows held.
     pub(crate) fn len(&self) -> usize {
-        self.off.len().saturating_sub(1)
+        self.col.rows()
     }
     /// The normal gradient of row `r`.
     #[inline]
     pub fn grad(&self, r: usize, x: &[Real]) -> Real {
-        let (a, b) = (self.off[r] as usize, self.off[r + 1] as usize);
         let w = &self.grad.w[self.grad.pat[r] as usize..];
-        (a..b).map(|e| w[e - a] * x[self.col[e] as usize]).sum()
+        match self.col.row(r) {
+            RowColumns::Narrow { base, offsets } => in_order(offsets, w, x, |o| base + o as usize),
+            RowColumns::Wide(c) => in_order(c, w, x, |c| c as usize),
+        }
     }
     /// The face value of row `r`.
     #[inline]
     pub fn value(&self, r: usize, x: &[Real]) -> Real {
-        let (a, b) = (self.off[r] as usize, self.off[r + 1] as usize);
         let p = self.value.pat[r];
         let w = &self.value.w[(p & !ROTATED) as usize..];
-        let col = &self.col;
+        let c = self.col.row(r);
         if p & ROTATED == 0 {
-            (a..b).map(|e| w[e - a] * x[col[e] as usize]).sum()
+            match c {
+                RowColumns::Narrow { base, offsets } => {
+                    in_order(offsets, w, x, |o| base + o as usize)
+                }
+                RowColumns::Wide(c) => in_order(c, w, x, |c| c as usize),
+            }
         } else {
-            std::iter::once(w[0] * x[col[b - 1] as usize])
-                .chain((a..b - 1).map(|e| w[e - a + 1] * x[col[e] as usize]))
+            let n = c.len();
+            std::iter::once(w[0] * x[c.get(n - 1)])
+                .chain((0..n - 1).map(|e| w[e + 1] * x[c.get(e)]))
                 .sum()
         }
     }
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        (self.off.len() + self.col.len()) * 4 + self.grad.bytes() + self.value.bytes()
+        self.col.bytes() + self.grad.bytes() + self.value.bytes()
     }
+}
+
+/// Σ_e w_e x[idx(col_e)], summed in entry order.
+#[inline(always)]
+fn in_order<T: Copy>(col: &[T], w: &[Real], x: &[Real], idx: impl Fn(T) -> usize) -> Real {
+    col.iter().zip(w).map(|(&c, &w)| w * x[idx(c)]).sum()
 }
 
 #[cfg(test)]
@@ -188,7 +199,7 @@ mod tests {
         assert_eq!(rows.value(0, &x).to_bits(), own(&v_same).to_bits());
         assert_eq!(rows.value(1, &x).to_bits(), own(&v_rot).to_bits());
         // one column list for both rows of a face, the weights shared
-        assert_eq!(rows.col.len(), 8);
+        assert_eq!(rows.col.entries(), 8);
         assert_eq!(rows.grad.w.len(), 4);
     }
 }

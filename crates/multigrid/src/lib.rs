@@ -9,7 +9,7 @@
 
 mod cycle;
 mod hierarchy;
-mod sparse;
+pub mod sparse;
 pub mod stencil;
 
 pub use hierarchy::{Level, Rows};

@@ -18,34 +18,55 @@ use std::collections::HashMap;
 /// `start` with this bit: the row's columns are whole, in `wide`.
 const WIDE: u32 = 1 << 31;
 
+/// The column lists of rows, compact (module text).
 #[derive(Clone, Debug, Default)]
-pub(super) struct Sparse {
+pub struct Columns {
     /// per row: where its columns start in `narrow`, or in `wide` (`WIDE` set)
     start: Vec<u32>,
     /// per row: its smallest column (a narrow row's offsets are from it)
     base: Vec<u32>,
     len: Vec<u8>,
-    /// per row: where its coefficients start in `coef`
-    pat: Vec<u32>,
     narrow: Vec<u16>,
     wide: Vec<u32>,
-    coef: Vec<Real>,
-    /// the coefficient lists already kept, by their bits (while building)
-    seen: HashMap<Vec<u64>, u32>,
 }
 
-impl Sparse {
-    /// Add the row of local columns `col` and coefficients `coef`.
-    pub(super) fn push(&mut self, col: &[u32], coef: &[Real]) {
+/// One row's columns, as kept.
+#[derive(Clone, Copy, Debug)]
+pub enum RowColumns<'a> {
+    Narrow { base: usize, offsets: &'a [u16] },
+    Wide(&'a [u32]),
+}
+
+impl RowColumns<'_> {
+    /// Column `e` of the row.
+    #[inline]
+    pub fn get(&self, e: usize) -> usize {
+        match self {
+            RowColumns::Narrow { base, offsets } => base + offsets[e] as usize,
+            RowColumns::Wide(c) => c[e] as usize,
+        }
+    }
+    pub fn len(&self) -> usize {
+        match self {
+            RowColumns::Narrow { offsets, .. } => offsets.len(),
+            RowColumns::Wide(c) => c.len(),
+        }
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl Columns {
+    /// Add a row of (local) columns; at most 255 of them.
+    pub fn push(&mut self, col: &[u32]) {
         assert!(
-            col.len() == coef.len() && col.len() <= u8::MAX as usize,
-            "a sparse row of {} columns and {} coefficients",
-            col.len(),
-            coef.len()
+            col.len() <= u8::MAX as usize,
+            "a sparse row of {} columns",
+            col.len()
         );
         let base = col.iter().copied().min().unwrap_or(0);
-        let narrow = col.iter().all(|&c| c - base <= u16::MAX as u32);
-        if narrow {
+        if col.iter().all(|&c| c - base <= u16::MAX as u32) {
             self.start.push(self.narrow.len() as u32);
             self.narrow.extend(col.iter().map(|&c| (c - base) as u16));
         } else {
@@ -54,6 +75,56 @@ impl Sparse {
         }
         self.base.push(base);
         self.len.push(col.len() as u8);
+    }
+    /// Rows kept.
+    pub fn rows(&self) -> usize {
+        self.start.len()
+    }
+    /// Entries over all rows.
+    pub fn entries(&self) -> usize {
+        self.narrow.len() + self.wide.len()
+    }
+    pub fn bytes(&self) -> usize {
+        self.rows() * (4 + 4 + 1) + self.narrow.len() * 2 + self.wide.len() * 4
+    }
+    /// The columns of row `k`.
+    #[inline]
+    pub fn row(&self, k: usize) -> RowColumns<'_> {
+        let n = self.len[k] as usize;
+        let s = self.start[k];
+        if s & WIDE == 0 {
+            RowColumns::Narrow {
+                base: self.base[k] as usize,
+                offsets: &self.narrow[s as usize..s as usize + n],
+            }
+        } else {
+            let s = (s & !WIDE) as usize;
+            RowColumns::Wide(&self.wide[s..s + n])
+        }
+    }
+}
+
+/// The sparse rows of a level: columns, and coefficients shared between
+/// equal rows.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Sparse {
+    col: Columns,
+    /// per row: where its coefficients start in `coef`
+    pat: Vec<u32>,
+    coef: Vec<Real>,
+    /// the coefficient lists already kept, by their bits (while building)
+    seen: HashMap<Vec<u64>, u32>,
+}
+
+impl Sparse {
+    /// Add the row of local columns `col` and coefficients `coef`.
+    pub(crate) fn push(&mut self, col: &[u32], coef: &[Real]) {
+        assert_eq!(
+            col.len(),
+            coef.len(),
+            "a sparse row's columns and coefficients"
+        );
+        self.col.push(col);
         let bits: Vec<u64> = coef.iter().map(|c| c.to_bits()).collect();
         let at = *self.seen.entry(bits).or_insert_with(|| {
             self.coef.extend_from_slice(coef);
@@ -63,42 +134,34 @@ impl Sparse {
     }
 
     /// Drop what only the building needed.
-    pub(super) fn finish(&mut self) {
+    pub(crate) fn finish(&mut self) {
         self.seen = HashMap::new();
     }
 
     /// Rows kept.
-    pub(super) fn rows(&self) -> usize {
-        self.start.len()
+    pub(crate) fn rows(&self) -> usize {
+        self.col.rows()
     }
     /// Entries over all rows.
-    pub(super) fn entries(&self) -> usize {
-        self.narrow.len() + self.wide.len()
+    pub(crate) fn entries(&self) -> usize {
+        self.col.entries()
     }
     /// Distinct coefficients kept.
-    pub(super) fn distinct(&self) -> usize {
+    pub(crate) fn distinct(&self) -> usize {
         self.coef.len()
     }
-    pub(super) fn bytes(&self) -> usize {
-        self.rows() * (4 + 4 + 1 + 4)
-            + self.narrow.len() * 2
-            + self.wide.len() * 4
-            + self.coef.len() * 8
+    pub(crate) fn bytes(&self) -> usize {
+        self.col.bytes() + self.pat.len() * 4 + self.coef.len() * 8
     }
 
     /// Σ_e a_e x(col_e) of row `k`, `x` reading a local cell's value.
     #[inline]
-    pub(super) fn dot(&self, k: usize, x: impl Fn(usize) -> Real) -> Real {
-        let n = self.len[k] as usize;
-        let s = self.start[k];
-        let w = &self.coef[self.pat[k] as usize..][..n];
-        if s & WIDE == 0 {
-            let base = self.base[k] as usize;
-            let c = &self.narrow[s as usize..][..n];
-            four_way(c, w, |o| base + o as usize, x)
-        } else {
-            let s = (s & !WIDE) as usize;
-            four_way(&self.wide[s..s + n], w, |c| c as usize, x)
+    pub(crate) fn dot(&self, k: usize, x: impl Fn(usize) -> Real) -> Real {
+        let c = self.col.row(k);
+        let w = &self.coef[self.pat[k] as usize..][..c.len()];
+        match c {
+            RowColumns::Narrow { base, offsets } => four_way(offsets, w, |o| base + o as usize, x),
+            RowColumns::Wide(c) => four_way(c, w, |c| c as usize, x),
         }
     }
 }
@@ -160,6 +223,9 @@ mod tests {
             s.dot(2, at).to_bits(),
             reference(&unsorted, &w[..3]).to_bits()
         );
-        assert_eq!((s.narrow.len(), s.wide.len(), s.distinct()), (10, 7, 10));
+        assert_eq!(
+            (s.col.narrow.len(), s.col.wide.len(), s.distinct()),
+            (10, 7, 10)
+        );
     }
 }
