@@ -98,7 +98,7 @@ impl Flow {
         let own: Vec<u8> = (0..n)
             .into_par_iter()
             .map(|i| {
-                let k = self.mesh.keys[i];
+                let k = self.tree.key(self.mesh.layout.global(i));
                 let geo = target(k);
                 let l = k.level();
                 let cap = params.wavelet_max_level;

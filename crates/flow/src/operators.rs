@@ -12,7 +12,7 @@
 use super::rows::{Csr, JumpRows};
 use math::{Real, Vec3, FACES};
 use multigrid::stencil::{moved_value, wall_gradient};
-use octree::{FaceList, Key, Tree, MAX_LEVEL};
+use octree::{FaceList, Tree, MAX_LEVEL};
 use parallel::{ghost, Comm, Exchange, Layout, Partition};
 use rayon::prelude::*;
 
@@ -90,8 +90,6 @@ pub struct FlowMesh {
     side_start: Vec<u32>,
     side_count: Vec<u32>,
     side_face: Vec<u32>,
-    /// the key of each local cell
-    pub keys: Vec<Key>,
     /// the centre of each local cell (`Domain::cell_centre` of its key, kept:
     /// the advection and forcing loops ask for it every step)
     centres: Vec<Vec3>,
@@ -204,7 +202,6 @@ impl FlowMesh {
         FlowMesh {
             revision: tree.revision(),
             level: (0..nloc).map(|l| tree.level(layout.global(l))).collect(),
-            keys: (0..nloc).map(|l| tree.key(layout.global(l))).collect(),
             centres: (0..nloc)
                 .into_par_iter()
                 .map(|l| tree.domain().cell_centre(tree.key(layout.global(l))))
@@ -366,8 +363,8 @@ impl FlowMesh {
                 (self.side_face.len() + self.side_start.len() + self.side_count.len()) * 4,
             ),
             (
-                "levels, keys, centres",
-                self.level.len() * (1 + size_of::<Key>() + size_of::<Vec3>()),
+                "levels and centres",
+                self.level.len() * (1 + size_of::<Vec3>()),
             ),
             ("ghost list", self.layout.ghosts.len() * 8),
         ]

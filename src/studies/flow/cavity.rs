@@ -238,10 +238,7 @@ fn gathered(comm: &Comm, flow: &Flow) -> Vec<Real> {
     let n = flow.n_own();
     let mut local = Vec::with_capacity(4 * n);
     for i in 0..n {
-        let g = flow
-            .tree
-            .find(flow.mesh.keys[i])
-            .expect("an owned cell is a leaf");
+        let g = flow.mesh.layout.global(i);
         local.extend([g as Real, flow.u[0][i], flow.u[1][i], flow.u[2][i]]);
     }
     let mut u = vec![0.0; 3 * flow.tree.len()];
