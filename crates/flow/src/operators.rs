@@ -12,7 +12,7 @@
 use super::rows::{Csr, JumpRows};
 use math::{Real, Vec3, FACES};
 use multigrid::stencil::{moved_value, wall_gradient};
-use octree::{FaceList, Tree, MAX_LEVEL};
+use octree::{FaceList, Tree, MAX_LEVEL, ROOT_UNITS};
 use parallel::{ghost, Comm, Exchange, Layout, Partition};
 use rayon::prelude::*;
 
@@ -90,9 +90,12 @@ pub struct FlowMesh {
     side_start: Vec<u32>,
     side_count: Vec<u32>,
     side_face: Vec<u32>,
-    /// the centre of each local cell (`Domain::cell_centre` of its key, kept:
-    /// the advection and forcing loops ask for it every step)
-    centres: Vec<Vec3>,
+    /// the lower corner of each local cell in the domain's finest units
+    /// (`Domain::global_anchor`), from which `centre` gives, bit for bit,
+    /// `Domain::cell_centre`: origin + anchor · unit + h/2
+    anchor: Vec<[u32; 3]>,
+    origin: Vec3,
+    unit: Real,
 }
 
 impl FlowMesh {
@@ -202,10 +205,15 @@ impl FlowMesh {
         FlowMesh {
             revision: tree.revision(),
             level: (0..nloc).map(|l| tree.level(layout.global(l))).collect(),
-            centres: (0..nloc)
+            anchor: (0..nloc)
                 .into_par_iter()
-                .map(|l| tree.domain().cell_centre(tree.key(layout.global(l))))
+                .map(|l| {
+                    let g = tree.domain().global_anchor(tree.key(layout.global(l)));
+                    g.map(|a| u32::try_from(a).expect("a domain of at most 2048 roots"))
+                })
                 .collect(),
+            origin: tree.domain().origin(),
+            unit: tree.domain().root_size() / ROOT_UNITS as Real,
             size_of_level: std::array::from_fn(|l| tree.domain().cell_size(l as u8)),
             layout,
             exchange,
@@ -241,7 +249,8 @@ impl FlowMesh {
     /// Centre of local cell `l`.
     #[inline]
     pub fn centre(&self, l: usize) -> Vec3 {
-        self.centres[l]
+        let (a, h) = (self.anchor[l], 0.5 * self.h(l));
+        std::array::from_fn(|d| (self.origin[d] + a[d] as Real * self.unit) + h)
     }
     /// Centre of side `s` (0..6) of local cell `l`.
     #[inline]
@@ -363,8 +372,8 @@ impl FlowMesh {
                 (self.side_face.len() + self.side_start.len() + self.side_count.len()) * 4,
             ),
             (
-                "levels and centres",
-                self.level.len() * (1 + size_of::<Vec3>()),
+                "levels and anchors",
+                self.level.len() * (1 + size_of::<[u32; 3]>()),
             ),
             ("ghost list", self.layout.ghosts.len() * 8),
         ]
