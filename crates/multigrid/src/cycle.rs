@@ -74,9 +74,9 @@ impl Level {
                 + x.at(n[3] as usize)
                 + x.at(n[4] as usize)
                 + x.at(n[5] as usize);
-            self.coef1[(k - ISOTROPIC) as usize] * s
+            self.coef1[(k - ISOTROPIC) as usize][0] * s
         } else if k < ISOTROPIC {
-            let c = &self.coef[k as usize];
+            let c = &self.coef[k as usize].0;
             let mut s = 0.0;
             for f in 0..FACES {
                 s += c[f] * x.at(n[f] as usize);
@@ -92,7 +92,8 @@ impl Level {
     fn relaxed_at<X: Values + ?Sized>(&self, r: usize, x: &X, omega: Real) -> Real {
         let pk = &self.rows;
         let i = pk.cell[r] as usize;
-        self.relaxed_row(i, pk.diag[r], pk.kind[r], &pk.nbr[r], x, omega)
+        let k = pk.kind[r];
+        self.relaxed_row(i, self.diag_of(k), k, &pk.nbr[r], x, omega)
     }
 
     /// The relaxed value of cell i, whose row has diagonal `diag` (without λ), kind
@@ -159,7 +160,7 @@ impl Level {
         self.exchange.run(comm, &mut self.x, 1);
         let n = self.n_own();
         let (x, b) = (&self.x, &self.b);
-        let (diag, pos, lambda) = (&self.rows.diag, &self.pos, self.lambda);
+        let (kind, pos, lambda) = (&self.rows.kind, &self.pos, self.lambda);
         let mut r = std::mem::take(&mut self.r);
         let me = &*self;
         r[..n]
@@ -167,7 +168,7 @@ impl Level {
             .with_min_len(1024)
             .enumerate()
             .for_each(|(i, r)| {
-                let d = diag[pos[i] as usize];
+                let d = me.diag_of(kind[pos[i] as usize]);
                 *r = b[i] - (d + lambda) * x[i] - me.off_diag(i, x)
             });
         self.r = r;

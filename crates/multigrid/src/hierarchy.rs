@@ -57,8 +57,11 @@ pub struct Level {
     pub(super) rows: Packed,
     /// per owned cell: its row in `rows`
     pub(super) pos: Vec<u32>,
-    pub(super) coef: Vec<[Real; FACES]>,
-    pub(super) coef1: Vec<Real>,
+    pub(super) coef: Vec<([Real; FACES], Real)>,
+    /// isotropic rows' (coefficient, diagonal), regular rows' (six
+    /// coefficients, diagonal): the diagonal without λ, shared as the
+    /// coefficients are
+    pub(super) coef1: Vec<[Real; 2]>,
     pub(super) lambda: Real,
     /// the sparse rows (`row_kind − SPARSE` indexes them)
     pub(super) sparse: Sparse,
@@ -80,26 +83,26 @@ pub struct Level {
     pub(super) r: Vec<Real>,
 }
 
-/// Rows (cell, face neighbours, row kind, diagonal) side by side in sweep
+/// Rows (cell, face neighbours, row kind) side by side in sweep
 /// order: a half-sweep streams its colour's rows instead of reading every
 /// other row of arrays in cell order, which brought each cache line in twice,
 /// once per colour (the smoother's gather was 40 % of a sphere run); cell-order
 /// readers go through `Level::pos`, whose rows then come from two nearly
 /// sequential streams. `kind` is the index of a regular row's coefficients in
-/// `coef`, ISOTROPIC + one in `coef1`, or SPARSE + the sparse row's index;
-/// `diag` the diagonal without λ: the operator is diag + λ, so that a new λ
-/// (`Multigrid::set_lambda`) leaves no rounding behind and a rebuilt
-/// hierarchy has the same bits as one that has been through many λ.
+/// `coef`, ISOTROPIC + one in `coef1`, or SPARSE + the sparse row's index,
+/// each of which keeps the row's diagonal beside its coefficients
+/// (`Level::diag_of`). The diagonal is without λ: the operator is diag + λ,
+/// so that a new λ (`Multigrid::set_lambda`) leaves no rounding behind and a
+/// rebuilt hierarchy has the same bits as one that has been through many λ.
 #[derive(Clone, Debug, Default)]
 pub struct Packed {
     pub(super) cell: Vec<u32>,
     pub(super) nbr: Vec<[u32; FACES]>,
     pub(super) kind: Vec<u32>,
-    pub(super) diag: Vec<Real>,
 }
 
 impl Packed {
-    const BYTES_PER_ROW: usize = 4 + 4 * FACES + 4 + 8;
+    const BYTES_PER_ROW: usize = 4 + 4 * FACES + 4;
 
     pub(super) fn len(&self) -> usize {
         self.cell.len()
@@ -109,6 +112,18 @@ impl Packed {
 impl Level {
     pub fn n_own(&self) -> usize {
         self.layout.n_own
+    }
+
+    /// The diagonal (without λ) of the row of kind `k`.
+    #[inline]
+    pub(super) fn diag_of(&self, k: u32) -> Real {
+        if (ISOTROPIC..SPARSE).contains(&k) {
+            self.coef1[(k - ISOTROPIC) as usize][1]
+        } else if k < ISOTROPIC {
+            self.coef[k as usize].1
+        } else {
+            self.sparse.diag((k - SPARSE) as usize)
+        }
     }
 
     /// The rows of this level by kind.
@@ -137,8 +152,8 @@ impl Level {
         n * (size_of::<Real>() * 3 + 1)
             + self.rows.len() * Packed::BYTES_PER_ROW
             + self.pos.len() * 4
-            + self.coef.len() * size_of::<[Real; FACES]>()
-            + self.coef1.len() * size_of::<Real>()
+            + self.coef.len() * size_of::<([Real; FACES], Real)>()
+            + self.coef1.len() * size_of::<[Real; 2]>()
             + self.sparse.bytes()
             + self.restrict_off.len() * 4
             + self.restrict_src.len() * 4
@@ -347,8 +362,8 @@ fn level_from_rows(
         exchange: Exchange::default(),
     };
     // the distinct coefficient sets, by their bits
-    let mut iso_of: HashMap<u64, u32> = HashMap::new();
-    let mut reg_of: HashMap<[u64; FACES], u32> = HashMap::new();
+    let mut iso_of: HashMap<[u64; 2], u32> = HashMap::new();
+    let mut reg_of: HashMap<([u64; FACES], u64), u32> = HashMap::new();
     // each row's kind, and its class: 0, 1 in place by colour, 2, 3 deferred
     let mut kinds: Vec<u32> = Vec::with_capacity(hi - lo);
     let mut class: Vec<u8> = Vec::with_capacity(hi - lo);
@@ -360,16 +375,17 @@ fn level_from_rows(
                 .iter()
                 .all(|e| e.1 == rw.entries[0].1 && e.0 != g);
         if iso {
-            let c = rw.entries[0].1;
-            let at = *iso_of.entry(c.to_bits()).or_insert_with(|| {
+            let c = [rw.entries[0].1, rw.diag];
+            let at = *iso_of.entry(c.map(Real::to_bits)).or_insert_with(|| {
                 lev.coef1.push(c);
                 (lev.coef1.len() - 1) as u32
             });
             kinds.push(ISOTROPIC + at);
         } else if rw.regular {
             let c: [Real; FACES] = std::array::from_fn(|f| rw.entries[f].1);
-            let at = *reg_of.entry(c.map(Real::to_bits)).or_insert_with(|| {
-                lev.coef.push(c);
+            let key = (c.map(Real::to_bits), rw.diag.to_bits());
+            let at = *reg_of.entry(key).or_insert_with(|| {
+                lev.coef.push((c, rw.diag));
                 (lev.coef.len() - 1) as u32
             });
             kinds.push(at);
@@ -377,7 +393,7 @@ fn level_from_rows(
             kinds.push(SPARSE + lev.sparse.rows() as u32);
             let col: Vec<u32> = rw.entries.iter().map(|e| loc(e.0)).collect();
             let coef: Vec<Real> = rw.entries.iter().map(|e| e.1).collect();
-            lev.sparse.push(&col, &coef);
+            lev.sparse.push(&col, &coef, rw.diag);
         }
         if li == 0 {
             for &(x, c) in &rw.dirichlet {
@@ -414,7 +430,6 @@ fn level_from_rows(
         lev.rows.cell.push(m as u32);
         lev.rows.nbr.push(rows[m].reps.map(&loc));
         lev.rows.kind.push(kinds[m]);
-        lev.rows.diag.push(rows[m].diag);
     }
     if li > 0 {
         lev.restrict_off.push(0);

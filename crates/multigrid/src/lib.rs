@@ -187,9 +187,9 @@ impl Multigrid {
             (0..FACES).any(|f| !periodic[f / 2] && problem.sides[f] == Side::Dirichlet);
         let n = levels[0].n_own();
         let diag_max = comm.max_f64(
-            levels[0].rows.diag[..n]
+            levels[0].rows.kind[..n]
                 .iter()
-                .fold(0.0, |m: Real, d| m.max(d.abs())),
+                .fold(0.0, |m: Real, &k| m.max(levels[0].diag_of(k).abs())),
         );
         let mut mg = Multigrid {
             diag_max,

@@ -109,7 +109,7 @@ impl Columns {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Sparse {
     col: Columns,
-    /// per row: where its coefficients start in `coef`
+    /// per row: where its diagonal and then its coefficients start in `coef`
     pat: Vec<u32>,
     coef: Vec<Real>,
     /// the coefficient lists already kept, by their bits (while building)
@@ -117,20 +117,31 @@ pub(crate) struct Sparse {
 }
 
 impl Sparse {
-    /// Add the row of local columns `col` and coefficients `coef`.
-    pub(crate) fn push(&mut self, col: &[u32], coef: &[Real]) {
+    /// Add the row of local columns `col`, coefficients `coef` and diagonal
+    /// `diag`.
+    pub(crate) fn push(&mut self, col: &[u32], coef: &[Real], diag: Real) {
         assert_eq!(
             col.len(),
             coef.len(),
             "a sparse row's columns and coefficients"
         );
         self.col.push(col);
-        let bits: Vec<u64> = coef.iter().map(|c| c.to_bits()).collect();
+        let bits: Vec<u64> = std::iter::once(diag)
+            .chain(coef.iter().copied())
+            .map(Real::to_bits)
+            .collect();
         let at = *self.seen.entry(bits).or_insert_with(|| {
+            self.coef.push(diag);
             self.coef.extend_from_slice(coef);
-            (self.coef.len() - coef.len()) as u32
+            (self.coef.len() - coef.len() - 1) as u32
         });
         self.pat.push(at);
+    }
+
+    /// The diagonal of row `k`.
+    #[inline]
+    pub(crate) fn diag(&self, k: usize) -> Real {
+        self.coef[self.pat[k] as usize]
     }
 
     /// Drop what only the building needed.
@@ -146,7 +157,7 @@ impl Sparse {
     pub(crate) fn entries(&self) -> usize {
         self.col.entries()
     }
-    /// Distinct coefficients kept.
+    /// Distinct coefficients kept (the diagonals among them).
     pub(crate) fn distinct(&self) -> usize {
         self.coef.len()
     }
@@ -158,7 +169,7 @@ impl Sparse {
     #[inline]
     pub(crate) fn dot(&self, k: usize, x: impl Fn(usize) -> Real) -> Real {
         let c = self.col.row(k);
-        let w = &self.coef[self.pat[k] as usize..][..c.len()];
+        let w = &self.coef[self.pat[k] as usize + 1..][..c.len()];
         match c {
             RowColumns::Narrow { base, offsets } => four_way(offsets, w, |o| base + o as usize, x),
             RowColumns::Wide(c) => four_way(c, w, |c| c as usize, x),
@@ -212,9 +223,9 @@ mod tests {
         let far = [1000u32, 1001, 150_000, 999, 1003, 1004, 7];
         let unsorted = [1005u32, 1000, 1010];
         let mut s = Sparse::default();
-        s.push(&near, &w);
-        s.push(&far, &w);
-        s.push(&unsorted, &w[..3]);
+        s.push(&near, &w, -1.5);
+        s.push(&far, &w, -1.5);
+        s.push(&unsorted, &w[..3], 2.0);
         s.finish();
         let at = |j: usize| x[j];
         assert_eq!(s.dot(0, at).to_bits(), reference(&near, &w).to_bits());
@@ -225,7 +236,8 @@ mod tests {
         );
         assert_eq!(
             (s.col.narrow.len(), s.col.wide.len(), s.distinct()),
-            (10, 7, 10)
+            (10, 7, 12)
         );
+        assert_eq!((s.diag(0), s.diag(1), s.diag(2)), (-1.5, -1.5, 2.0));
     }
 }
