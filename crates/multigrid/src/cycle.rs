@@ -61,13 +61,14 @@ impl Level {
     #[inline]
     pub(super) fn off_diag(&self, i: usize, x: &[Real]) -> Real {
         let r = self.pos[i] as usize;
-        self.off_diag_row(self.rows.kind[r], &self.rows.nbr[r], x)
+        self.off_diag_row(self.rows.kind[r], r, x)
     }
 
-    /// Σ_{j≠i} a_ij x_j of the row of kind `k` and face neighbours `n`.
+    /// Σ_{j≠i} a_ij x_j of row `r`, of kind `k`.
     #[inline]
-    fn off_diag_row<X: Values + ?Sized>(&self, k: u32, n: &[u32; FACES], x: &X) -> Real {
+    fn off_diag_row<X: Values + ?Sized>(&self, k: u32, r: usize, x: &X) -> Real {
         if (ISOTROPIC..SPARSE).contains(&k) {
+            let n = self.nbr(r);
             let s = x.at(n[0] as usize)
                 + x.at(n[1] as usize)
                 + x.at(n[2] as usize)
@@ -76,7 +77,7 @@ impl Level {
                 + x.at(n[5] as usize);
             self.coef1[(k - ISOTROPIC) as usize][0] * s
         } else if k < ISOTROPIC {
-            let c = &self.coef[k as usize].0;
+            let (c, n) = (&self.coef[k as usize].0, self.nbr(r));
             let mut s = 0.0;
             for f in 0..FACES {
                 s += c[f] * x.at(n[f] as usize);
@@ -93,18 +94,18 @@ impl Level {
         let pk = &self.rows;
         let i = pk.cell[r] as usize;
         let k = pk.kind[r];
-        self.relaxed_row(i, self.diag_of(k), k, &pk.nbr[r], x, omega)
+        self.relaxed_row(i, self.diag_of(k), k, r, x, omega)
     }
 
-    /// The relaxed value of cell i, whose row has diagonal `diag` (without λ), kind
-    /// `k` and face neighbours `n`.
+    /// The relaxed value of cell i, whose row `r` has diagonal `diag` (without
+    /// λ) and kind `k`.
     #[inline]
     fn relaxed_row<X: Values + ?Sized>(
         &self,
         i: usize,
         diag: Real,
         k: u32,
-        n: &[u32; FACES],
+        r: usize,
         x: &X,
         omega: Real,
     ) -> Real {
@@ -113,7 +114,7 @@ impl Level {
         if diag == 0.0 && self.lambda == 0.0 {
             xi
         } else {
-            xi + omega * ((self.b[i] - self.off_diag_row(k, n, x)) / d - xi)
+            xi + omega * ((self.b[i] - self.off_diag_row(k, r, x)) / d - xi)
         }
     }
 
@@ -188,7 +189,7 @@ impl Level {
 
     /// Central gradient of x at owned cell i from its face representatives.
     fn gradient(&self, i: usize) -> [Real; 3] {
-        let n = &self.rows.nbr[self.pos[i] as usize];
+        let n = self.nbr(self.pos[i] as usize);
         let h = self.h(i);
         std::array::from_fn(|a| {
             let (lo, hi) = (n[2 * a] as usize, n[2 * a + 1] as usize);

@@ -94,24 +94,42 @@ pub struct Level {
 /// (`Level::diag_of`). The diagonal is without λ: the operator is diag + λ,
 /// so that a new λ (`Multigrid::set_lambda`) leaves no rounding behind and a
 /// rebuilt hierarchy has the same bits as one that has been through many λ.
+///
+/// The finest level's sparse rows keep no face neighbours: only the
+/// regular rows' products and the coarse levels' gradients (prolongation)
+/// read them. Each class then lists its other rows first and its sparse rows
+/// last (the order within a class does not change a sweep: its rows read
+/// only values from before it), so that row r's neighbours are
+/// `nbr[r − skip[class]]`, skip counting the sparse rows of the classes
+/// before.
 #[derive(Clone, Debug, Default)]
 pub struct Packed {
     pub(super) cell: Vec<u32>,
     pub(super) nbr: Vec<[u32; FACES]>,
     pub(super) kind: Vec<u32>,
+    /// the first row of classes 1, 2, 3, and the rows without neighbours
+    /// before each class
+    class_start: [u32; 3],
+    skip: [u32; 4],
 }
 
 impl Packed {
-    const BYTES_PER_ROW: usize = 4 + 4 * FACES + 4;
-
-    pub(super) fn len(&self) -> usize {
-        self.cell.len()
+    fn bytes(&self) -> usize {
+        (self.cell.len() + self.kind.len()) * 4 + self.nbr.len() * 4 * FACES
     }
 }
 
 impl Level {
     pub fn n_own(&self) -> usize {
         self.layout.n_own
+    }
+
+    /// The face neighbours of row `r` (a row that has them kept).
+    #[inline]
+    pub(super) fn nbr(&self, r: usize) -> &[u32; FACES] {
+        let pk = &self.rows;
+        let c = pk.class_start.iter().filter(|&&s| r >= s as usize).count();
+        &pk.nbr[r - pk.skip[c] as usize]
     }
 
     /// The diagonal (without λ) of the row of kind `k`.
@@ -150,7 +168,7 @@ impl Level {
         use std::mem::size_of;
         let n = self.level.len();
         n * (size_of::<Real>() * 3 + 1)
-            + self.rows.len() * Packed::BYTES_PER_ROW
+            + self.rows.bytes()
             + self.pos.len() * 4
             + self.coef.len() * size_of::<([Real; FACES], Real)>()
             + self.coef1.len() * size_of::<[Real; 2]>()
@@ -407,28 +425,37 @@ fn level_from_rows(
             .any(|&(k, w)| k != g && w != 0.0 && colours[k] == me);
         class.push(me + if same { 2 } else { 0 });
     }
-    // the rows in sweep order, class by class, each class in cell order
-    let mut start = [0usize; 5];
-    for &c in &class {
-        start[c as usize + 1] += 1;
+    // the rows in sweep order, class by class, each class in cell order; on
+    // the finest level each class's sparse rows last, without neighbours
+    let bare = |m: usize| li == 0 && kinds[m] >= SPARSE;
+    let group = |m: usize| 2 * class[m] as usize + bare(m) as usize;
+    let mut start = [0usize; 9];
+    for m in 0..class.len() {
+        start[group(m) + 1] += 1;
     }
-    for c in 0..4 {
-        start[c + 1] += start[c];
+    for g in 0..8 {
+        start[g + 1] += start[g];
     }
-    lev.safe = [start[0]..start[1], start[1]..start[2]];
-    lev.deferred = [start[2]..start[3], start[3]..start[4]];
+    lev.safe = [start[0]..start[2], start[2]..start[4]];
+    lev.deferred = [start[4]..start[6], start[6]..start[8]];
+    lev.rows.class_start = [start[2], start[4], start[6]].map(|s| s as u32);
+    for c in 1..4 {
+        lev.rows.skip[c] = lev.rows.skip[c - 1] + (start[2 * c] - start[2 * c - 1]) as u32;
+    }
     let mut next = start;
     let mut order = vec![0u32; hi - lo];
-    for (m, &c) in class.iter().enumerate() {
-        let r = next[c as usize];
-        next[c as usize] += 1;
+    for m in 0..class.len() {
+        let r = next[group(m)];
+        next[group(m)] += 1;
         order[r] = m as u32;
         lev.pos[m] = r as u32;
     }
     for &m in &order {
         let m = m as usize;
         lev.rows.cell.push(m as u32);
-        lev.rows.nbr.push(rows[m].reps.map(&loc));
+        if !bare(m) {
+            lev.rows.nbr.push(rows[m].reps.map(&loc));
+        }
         lev.rows.kind.push(kinds[m]);
     }
     if li > 0 {
