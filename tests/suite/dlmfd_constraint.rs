@@ -181,7 +181,7 @@ fn face_rigidity_defect(rigid_faces: bool) -> (f64, usize) {
     let gdp = m.face_gradient(&dp);
     let (mut worst, mut inside) = (0.0f64, 0);
     for (k, f) in m.faces.iter().enumerate() {
-        let (lo, hi, a) = (f.lo as usize, f.hi as usize, f.axis() as usize);
+        let (lo, hi, a) = (f.lo as usize, f.hi as usize, m.axis(k));
         let x = if m.h(hi) < m.h(lo) {
             m.side_centre(hi, 2 * a)
         } else {

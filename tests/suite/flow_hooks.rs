@@ -20,8 +20,8 @@ impl Hooks for Push {
         af: &mut [f64],
         _abf: &mut [f64],
     ) -> Result<(), FlowError> {
-        for (k, f) in m.faces.iter().enumerate() {
-            if f.axis() == 0 {
+        for k in 0..m.faces.len() {
+            if m.axis(k) == 0 {
                 af[k] += self.0;
             }
         }

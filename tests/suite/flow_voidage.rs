@@ -97,7 +97,7 @@ fn the_flux_through_a_porous_plug_is_the_inlets() {
         .faces
         .iter()
         .enumerate()
-        .filter(|(_, f)| f.axis() == 0)
+        .filter(|(k, _)| flow.mesh.axis(*k) == 0)
         .map(|(k, _)| (v.face[k] * flow.uf[k] - u_in).abs())
         .fold(0.0, f64::max);
     assert!(worst < 1e-7 * u_in, "ε_f u_f deviates from U by {worst:e}");
@@ -146,7 +146,7 @@ fn an_inlet_against_a_bed_blows_in_the_superficial_velocity() {
         .faces
         .iter()
         .enumerate()
-        .filter(|(_, f)| f.axis() == 0)
+        .filter(|(k, _)| flow.mesh.axis(*k) == 0)
         .map(|(k, _)| (v.face[k] * flow.uf[k] - u_in).abs())
         .fold(0.0, f64::max);
     assert!(worst < 1e-7 * u_in, "ε_f u_f deviates from U by {worst:e}");

@@ -243,7 +243,7 @@ impl Fields<'_> {
         let m = self.mesh;
         let k = f.face as usize;
         let face = &m.faces[k];
-        let (lo, hi, a) = (face.lo as usize, face.hi as usize, face.axis() as usize);
+        let (lo, hi, a) = (face.lo as usize, face.hi as usize, m.axis(k));
         let area = m.area(k);
         // the face's centre: that of the finer cell's side
         let x = if m.h(hi) < m.h(lo) {
@@ -805,7 +805,7 @@ mod tests {
         for adaptive in [false, true] {
             let (d, m) = mesh(adaptive);
             let u: [Vec<Real>; 3] = std::array::from_fn(|c| vec![w[c]; m.n_local()]);
-            let uf: Vec<Real> = m.faces.iter().map(|f| w[f.axis() as usize]).collect();
+            let uf: Vec<Real> = (0..m.faces.len()).map(|k| w[m.axis(k)]).collect();
             let s = sums(&m, &d, u, uf, vec![0.0; m.n_local()], 0.01);
             for c in 0..3 {
                 assert!(s.flux[c].abs() < 1e-13, "adaptive {adaptive}: {:?}", s.flux);
@@ -842,7 +842,7 @@ mod tests {
                 nu,
             };
             for f in &s.faces {
-                let a = m.faces[f.face as usize].axis() as usize;
+                let a = m.axis(f.face as usize);
                 let area = m.area(f.face as usize);
                 let t = fields.face(f);
                 let mut want = [0.0; 3];

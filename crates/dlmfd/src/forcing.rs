@@ -164,8 +164,8 @@ impl Forcing<'_> {
         for sweep in 0..n_sweeps {
             let ug = self.solve_points(dt, sweep, viscous, &v, &target)?;
             let sf = self.cell_forcing(mesh, dt, &ug, &v, &parts);
-            for (k, face) in mesh.faces.iter().enumerate() {
-                af[k] += mesh.value_at(k, &sf.f[face.axis() as usize]);
+            for (k, a_k) in af.iter_mut().enumerate().take(mesh.faces.len()) {
+                *a_k += mesh.value_at(k, &sf.f[mesh.axis(k)]);
             }
             // what the projection will give the cells: ũ + Δt f, or ũ + Δt C(af)
             if exact {

@@ -37,7 +37,7 @@ pub(crate) fn hold_faces(
     let near = Nearby::with_images(parts, images);
     af.par_iter_mut().enumerate().for_each(|(k, a_k)| {
         let face = &mesh.faces[k];
-        let (lo, hi, a) = (face.lo as usize, face.hi as usize, face.axis() as usize);
+        let (lo, hi, a) = (face.lo as usize, face.hi as usize, mesh.axis(k));
         // the face's centre: that of the finer cell's side
         let x = if mesh.h(hi) < mesh.h(lo) {
             mesh.side_centre(hi, 2 * a)

@@ -38,7 +38,7 @@ impl Flow {
         let n = self.n_own();
         let mut slot: [Vec<f64>; 6] = std::array::from_fn(|_| vec![f64::NAN; n]);
         for (k, f) in m.faces.iter().enumerate() {
-            let (lo, hi, a) = (f.lo as usize, f.hi as usize, f.axis() as usize);
+            let (lo, hi, a) = (f.lo as usize, f.hi as usize, m.axis(k));
             if lo < n && m.level[lo] >= m.level[hi] {
                 slot[2 * a + 1][lo] = self.uf[k];
             }
@@ -65,7 +65,7 @@ impl Flow {
             .collect();
         let m = &self.mesh;
         for (k, f) in m.faces.iter().enumerate() {
-            let (lo, hi, a) = (f.lo as usize, f.hi as usize, f.axis() as usize);
+            let (lo, hi, a) = (f.lo as usize, f.hi as usize, m.axis(k));
             self.uf[k] = if m.level[lo] >= m.level[hi] {
                 slot[2 * a + 1][lo]
             } else {

@@ -22,41 +22,12 @@ type Row = Vec<(usize, Real)>;
 /// A boundary face entry in a cell's side list is tagged with this bit.
 const BOUNDARY: u32 = 1 << 31;
 
-/// An interior face in local indices: its two cells, and its axis and row in
-/// the jump stencils packed into one word (12 bytes a face).
+/// An interior face in local indices: its two cells, `lo` below `hi` along
+/// the face's axis (`FlowMesh::axis`).
 #[derive(Clone, Copy, Debug)]
 pub struct FaceG {
     pub lo: u32,
     pub hi: u32,
-    /// axis << 30 | jump row
-    tag: u32,
-}
-
-/// `FaceG::jump_row` of a face between two cells of one level.
-pub const SAME_LEVEL: u32 = (1 << 30) - 1;
-
-impl FaceG {
-    fn new(lo: u32, hi: u32, axis: u8, jump_row: u32) -> FaceG {
-        assert!(
-            axis < 3 && jump_row <= SAME_LEVEL,
-            "face axis {axis} or jump row {jump_row} past the packed range"
-        );
-        FaceG {
-            lo,
-            hi,
-            tag: (axis as u32) << 30 | jump_row,
-        }
-    }
-    /// The face's normal axis (0..3).
-    #[inline]
-    pub fn axis(&self) -> u8 {
-        (self.tag >> 30) as u8
-    }
-    /// Its row in the jump stencils, or `SAME_LEVEL`.
-    #[inline]
-    pub fn jump_row(&self) -> u32 {
-        self.tag & SAME_LEVEL
-    }
 }
 
 /// A boundary face of an owned cell: `face` is the side of the domain (0..6).
@@ -75,6 +46,12 @@ pub struct FlowMesh {
     pub level: Vec<u8>,
     size_of_level: [Real; MAX_LEVEL as usize + 1],
     pub faces: Vec<FaceG>,
+    /// each interior face's axis, two bits a face
+    axes: Vec<u8>,
+    /// which faces are at a level jump, a bit each, and per 64 faces the jump
+    /// rows before them: face k's row is its rank among the jump faces
+    jump_bits: Vec<u64>,
+    jump_base: Vec<u32>,
     /// ∂φ/∂n (n = +axis) and φ at the centre of each face at a level jump
     /// (same-level faces need neither)
     jumps: JumpRows,
@@ -111,6 +88,7 @@ impl FlowMesh {
         let all = FaceList::new(tree);
         let mut faces = Vec::new();
         let mut jumps = JumpRows::default();
+        let (mut axes, mut jump_bits, mut jump_base) = (Vec::new(), Vec::new(), Vec::new());
         for f in &all.interior {
             let (a, b, axis) = (f.lo as usize, f.hi as usize, f.axis as usize);
             if !owned(a) && !owned(b) {
@@ -144,16 +122,26 @@ impl FlowMesh {
                     (g, i, ha * ha)
                 }
             };
-            let jump_row = if f.jump == 0 {
-                SAME_LEVEL
-            } else {
+            let k = faces.len();
+            faces.push(FaceG {
+                lo: loc(a),
+                hi: loc(b),
+            });
+            if k % 4 == 0 {
+                axes.push(0u8);
+            }
+            axes[k / 4] |= f.axis << (2 * (k % 4));
+            if k % 64 == 0 {
+                jump_bits.push(0u64);
+                jump_base.push(jumps.len() as u32);
+            }
+            if f.jump != 0 {
                 let local = |r: Row| -> Vec<(u32, Real)> {
                     r.into_iter().map(|(k, w)| (loc(k), w)).collect()
                 };
                 jumps.push(&local(g_row), &local(i_row));
-                (jumps.len() - 1) as u32
-            };
-            faces.push(FaceG::new(loc(a), loc(b), f.axis, jump_row));
+                jump_bits[k / 64] |= 1 << (k % 64);
+            }
             debug_assert_eq!(area, ha.min(hb).powi(2));
         }
         let mut bfaces = Vec::new();
@@ -176,7 +164,7 @@ impl FlowMesh {
         let n_own = hi - lo;
         let mut sides: Vec<Vec<u32>> = vec![Vec::new(); n_own * FACES];
         for (k, f) in faces.iter().enumerate() {
-            let a = f.axis() as usize;
+            let a = ((axes[k / 4] >> (2 * (k % 4))) & 3) as usize;
             if (f.lo as usize) < n_own {
                 sides[f.lo as usize * FACES + 2 * a + 1].push(k as u32);
             }
@@ -219,6 +207,9 @@ impl FlowMesh {
             exchange,
             faces,
             jumps: jumps.finish(),
+            axes,
+            jump_bits,
+            jump_base,
             bfaces,
             bgrad: bgrad.finish(),
             bgrad_wall,
@@ -328,14 +319,32 @@ impl FlowMesh {
         }
     }
 
+    /// The axis (0..3) of interior face `k`.
+    #[inline]
+    pub fn axis(&self, k: usize) -> usize {
+        ((self.axes[k / 4] >> (2 * (k % 4))) & 3) as usize
+    }
+
+    /// The row of interior face `k` in the jump stencils, if it is at a level
+    /// jump: its rank among the jump faces.
+    #[inline]
+    fn jump_row(&self, k: usize) -> Option<usize> {
+        let (w, b) = (self.jump_bits[k / 64], k % 64);
+        if (w >> b) & 1 == 0 {
+            None
+        } else {
+            let before = (w & ((1u64 << b) - 1)).count_ones();
+            Some((self.jump_base[k / 64] + before) as usize)
+        }
+    }
+
     /// ∂φ/∂n (along +axis) on interior face `k`.
     #[inline]
     pub fn grad_at(&self, k: usize, phi: &[Real]) -> Real {
         let f = &self.faces[k];
-        if f.jump_row() == SAME_LEVEL {
-            (phi[f.hi as usize] - phi[f.lo as usize]) / self.h(f.lo as usize)
-        } else {
-            self.jumps.grad(f.jump_row() as usize, phi)
+        match self.jump_row(k) {
+            None => (phi[f.hi as usize] - phi[f.lo as usize]) / self.h(f.lo as usize),
+            Some(r) => self.jumps.grad(r, phi),
         }
     }
 
@@ -343,10 +352,9 @@ impl FlowMesh {
     #[inline]
     pub fn value_at(&self, k: usize, phi: &[Real]) -> Real {
         let f = &self.faces[k];
-        if f.jump_row() == SAME_LEVEL {
-            0.5 * (phi[f.lo as usize] + phi[f.hi as usize])
-        } else {
-            self.jumps.value(f.jump_row() as usize, phi)
+        match self.jump_row(k) {
+            None => 0.5 * (phi[f.lo as usize] + phi[f.hi as usize]),
+            Some(r) => self.jumps.value(r, phi),
         }
     }
 
@@ -359,7 +367,13 @@ impl FlowMesh {
     pub fn bytes_by_part(&self) -> [(&'static str, usize); 6] {
         use std::mem::size_of;
         [
-            ("faces", self.faces.len() * size_of::<FaceG>()),
+            (
+                "faces",
+                self.faces.len() * size_of::<FaceG>()
+                    + self.axes.len()
+                    + self.jump_bits.len() * 8
+                    + self.jump_base.len() * 4,
+            ),
             ("jump rows", self.jumps.bytes()),
             (
                 "boundary faces",

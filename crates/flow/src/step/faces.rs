@@ -15,9 +15,7 @@ impl Flow {
         let m = &self.mesh;
         let a = self.params.body_force;
         let uf: Vec<Real> = (0..m.faces.len())
-            .map(|k| {
-                m.value_at(k, &u[m.faces[k].axis() as usize]) + dt * a[m.faces[k].axis() as usize]
-            })
+            .map(|k| m.value_at(k, &u[m.axis(k)]) + dt * a[m.axis(k)])
             .collect();
         let ubf: Vec<Real> = m
             .bfaces

@@ -33,7 +33,7 @@ impl Upwind<'_> {
     pub(super) fn state(&self, k: usize, un: Real) -> Real {
         let (mesh, dt, u, c) = (self.mesh, self.dt, self.u, self.c);
         let f = &mesh.faces[k];
-        let a = f.axis() as usize;
+        let a = mesh.axis(k);
         let extrapolate = |up: usize, other: usize, s: Real| {
             let h = mesh.h(up);
             let gr = &self.grad[up];
@@ -68,7 +68,7 @@ impl Flow {
         let pf: Vec<Real> = (0..m.faces.len())
             .into_par_iter()
             .map(|k| {
-                let a = m.faces[k].axis() as usize;
+                let a = m.axis(k);
                 let un = m.value_at(k, &self.u[a]);
                 up[a].state(k, un)
             })

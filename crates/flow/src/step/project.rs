@@ -113,7 +113,7 @@ impl Flow {
         let gp = m.face_gradient(&self.p);
         let hook = |v: &[Real], k: usize| v.get(k).copied().unwrap_or(0.0);
         let gf: Vec<Real> = (0..m.faces.len())
-            .map(|k| a[m.faces[k].axis() as usize] + hook(&self.hook_af, k) - gp[k])
+            .map(|k| a[m.axis(k)] + hook(&self.hook_af, k) - gp[k])
             .collect();
         let gbf: Vec<Real> = m
             .bfaces

@@ -32,8 +32,8 @@ impl Hooks for DragHook<'_> {
         ac: &mut [Vec<Real>; 3],
     ) -> Result<(), FlowError> {
         let m = at.mesh;
-        for (k, f) in m.faces.iter().enumerate() {
-            af[k] = m.value_at(k, &self.accel[f.axis() as usize]);
+        for k in 0..m.faces.len() {
+            af[k] = m.value_at(k, &self.accel[m.axis(k)]);
         }
         for (b, bf) in m.bfaces.iter().enumerate() {
             let x = m.side_centre(bf.cell as usize, bf.face as usize);
