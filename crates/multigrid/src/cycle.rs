@@ -57,13 +57,6 @@ fn as_atomic(x: &mut [Real]) -> &[AtomicU64] {
 }
 
 impl Level {
-    /// Σ_{j≠i} a_ij x_j for owned cell i.
-    #[inline]
-    pub(super) fn off_diag(&self, i: usize, x: &[Real]) -> Real {
-        let r = self.pos[i] as usize;
-        self.off_diag_row(self.rows.kind[r], r, x)
-    }
-
     /// Σ_{j≠i} a_ij x_j of row `r`, of kind `k`.
     #[inline]
     fn off_diag_row<X: Values + ?Sized>(&self, k: u32, r: usize, x: &X) -> Real {
@@ -156,22 +149,26 @@ impl Level {
         }
     }
 
-    /// r = b − A x on owned cells.
+    /// r = b − A x on owned cells, row by row in sweep order (streaming the
+    /// rows as a half-sweep does; each cell's value is its own row's).
     pub(super) fn residual(&mut self, comm: &Comm) {
         self.exchange.run(comm, &mut self.x, 1);
-        let n = self.n_own();
-        let (x, b) = (&self.x, &self.b);
-        let (kind, pos, lambda) = (&self.rows.kind, &self.pos, self.lambda);
         let mut r = std::mem::take(&mut self.r);
-        let me = &*self;
-        r[..n]
-            .par_iter_mut()
-            .with_min_len(1024)
-            .enumerate()
-            .for_each(|(i, r)| {
-                let d = me.diag_of(kind[pos[i] as usize]);
-                *r = b[i] - (d + lambda) * x[i] - me.off_diag(i, x)
+        {
+            let ra = as_atomic(&mut r);
+            let me = &*self;
+            let (pk, x, b, lambda) = (&me.rows, &me.x[..], &me.b, me.lambda);
+            let rows = pk.cell.len();
+            const CHUNK: usize = 4096;
+            (0..rows.div_ceil(CHUNK)).into_par_iter().for_each(|ch| {
+                for row in ch * CHUNK..((ch + 1) * CHUNK).min(rows) {
+                    let (i, k) = (pk.cell[row] as usize, pk.kind[row]);
+                    let d = me.diag_of(k);
+                    let v = b[i] - (d + lambda) * x[i] - me.off_diag_row(k, row, x);
+                    ra[i].store(v.to_bits(), Relaxed);
+                }
             });
+        }
         self.r = r;
     }
 
@@ -189,6 +186,7 @@ impl Level {
 
     /// Central gradient of x at owned cell i from its face representatives.
     fn gradient(&self, i: usize) -> [Real; 3] {
+        debug_assert!(!self.pos.is_empty(), "no gradient on the finest level");
         let n = self.nbr(self.pos[i] as usize);
         let h = self.h(i);
         std::array::from_fn(|a| {

@@ -55,7 +55,7 @@ pub struct Level {
     /// every owned cell's row, once, in sweep order: the in-place cells of
     /// colour 0 (`safe[0]`), of colour 1, then the deferred ones of each colour
     pub(super) rows: Packed,
-    /// per owned cell: its row in `rows`
+    /// per owned cell: its row in `rows` (the coarse levels; empty on the finest)
     pub(super) pos: Vec<u32>,
     pub(super) coef: Vec<([Real; FACES], Real)>,
     /// isotropic rows' (coefficient, diagonal), regular rows' (six
@@ -361,7 +361,8 @@ fn level_from_rows(
         level: (0..nloc).map(|l| t.level(layout.global(l))).collect(),
         size_of_level: std::array::from_fn(|l| t.domain().cell_size(l as u8)),
         rows: Packed::default(),
-        pos: vec![0; hi - lo],
+        // the cell-to-row map only where the gradient needs it (`nbr`)
+        pos: if li > 0 { vec![0; hi - lo] } else { Vec::new() },
         coef: Vec::new(),
         coef1: Vec::new(),
         lambda,
@@ -448,7 +449,9 @@ fn level_from_rows(
         let r = next[group(m)];
         next[group(m)] += 1;
         order[r] = m as u32;
-        lev.pos[m] = r as u32;
+        if li > 0 {
+            lev.pos[m] = r as u32;
+        }
     }
     for &m in &order {
         let m = m as usize;
