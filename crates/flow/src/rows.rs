@@ -13,7 +13,8 @@
 //!   reads them in its own order, so each sum is the same sequence of
 //!   additions, hence the same bits, as with a column list of its own. The
 //!   columns are kept as the multigrid keeps its sparse rows'
-//!   (`multigrid::sparse::Columns`: 16-bit offsets where they fit).
+//!   (`multigrid::sparse::Columns`: 16-bit offsets where they fit), and a
+//!   face's two weight lists together, once per distinct pair.
 
 use math::Real;
 use multigrid::sparse::{Columns, RowColumns};
@@ -92,8 +93,9 @@ const ROTATED: u32 = 1 << 31;
 #[derive(Clone, Debug, Default)]
 pub struct JumpRows {
     col: Columns,
-    grad: Weights,
-    value: Weights,
+    /// per row: its gradient's weights, then its value's (`pat` may carry
+    /// `ROTATED`)
+    w: Weights,
 }
 
 impl JumpRows {
@@ -114,18 +116,15 @@ impl JumpRows {
             "a jump face's value row reads other cells than its gradient row"
         );
         self.col.push(&grad.iter().map(|e| e.0).collect::<Vec<_>>());
-        self.grad
-            .push(&grad.iter().map(|e| e.1).collect::<Vec<_>>());
-        self.value
-            .push(&value.iter().map(|e| e.1).collect::<Vec<_>>());
+        let ws: Vec<Real> = grad.iter().chain(value).map(|e| e.1).collect();
+        self.w.push(&ws);
         if rotated {
-            *self.value.pat.last_mut().expect("pushed above") |= ROTATED;
+            *self.w.pat.last_mut().expect("pushed above") |= ROTATED;
         }
     }
     /// Drop what only the building needed.
     pub fn finish(mut self) -> JumpRows {
-        self.grad.finish();
-        self.value.finish();
+        self.w.finish();
         self
     }
     /// Rows held.
@@ -135,7 +134,7 @@ impl JumpRows {
     /// The normal gradient of row `r`.
     #[inline]
     pub fn grad(&self, r: usize, x: &[Real]) -> Real {
-        let w = &self.grad.w[self.grad.pat[r] as usize..];
+        let w = &self.w.w[(self.w.pat[r] & !ROTATED) as usize..];
         match self.col.row(r) {
             RowColumns::Narrow { base, offsets } => in_order(offsets, w, x, |o| base + o as usize),
             RowColumns::Wide(c) => in_order(c, w, x, |c| c as usize),
@@ -144,9 +143,9 @@ impl JumpRows {
     /// The face value of row `r`.
     #[inline]
     pub fn value(&self, r: usize, x: &[Real]) -> Real {
-        let p = self.value.pat[r];
-        let w = &self.value.w[(p & !ROTATED) as usize..];
+        let p = self.w.pat[r];
         let c = self.col.row(r);
+        let w = &self.w.w[(p & !ROTATED) as usize + c.len()..];
         if p & ROTATED == 0 {
             match c {
                 RowColumns::Narrow { base, offsets } => {
@@ -163,7 +162,7 @@ impl JumpRows {
     }
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.col.bytes() + self.grad.bytes() + self.value.bytes()
+        self.col.bytes() + self.w.bytes()
     }
 }
 
@@ -191,15 +190,19 @@ mod tests {
         let mut rows = JumpRows::default();
         rows.push(&g, &v_same);
         rows.push(&g, &v_rot);
+        rows.push(&g, &v_same);
         let rows = rows.finish();
         let own = |r: &[(u32, Real)]| -> Real { r.iter().map(|&(c, w)| w * x[c as usize]).sum() };
-        for r in 0..2 {
+        for r in 0..3 {
             assert_eq!(rows.grad(r, &x).to_bits(), own(&g).to_bits());
         }
         assert_eq!(rows.value(0, &x).to_bits(), own(&v_same).to_bits());
         assert_eq!(rows.value(1, &x).to_bits(), own(&v_rot).to_bits());
-        // one column list for both rows of a face, the weights shared
-        assert_eq!(rows.col.entries(), 8);
-        assert_eq!(rows.grad.w.len(), 4);
+        // one column list for both rows of a face; equal weights kept once
+        // (the three faces' weights are the same numbers, the second's value
+        // row read rotated)
+        assert_eq!(rows.col.entries(), 12);
+        assert_eq!(rows.w.w.len(), 8);
+        assert_eq!(rows.value(2, &x).to_bits(), own(&v_same).to_bits());
     }
 }
