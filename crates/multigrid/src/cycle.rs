@@ -57,11 +57,12 @@ fn as_atomic(x: &mut [Real]) -> &[AtomicU64] {
 }
 
 impl Level {
-    /// Σ_{j≠i} a_ij x_j of row `r`, of kind `k`.
+    /// Σ_{j≠i} a_ij x_j of a row of kind `k` whose face neighbours (if it
+    /// keeps them) are `rows.nbr[nr]`.
     #[inline]
-    fn off_diag_row<X: Values + ?Sized>(&self, k: u32, r: usize, x: &X) -> Real {
+    fn off_diag_row<X: Values + ?Sized>(&self, k: u32, nr: usize, x: &X) -> Real {
         if (ISOTROPIC..SPARSE).contains(&k) {
-            let n = self.nbr(r);
+            let n = &self.rows.nbr[nr];
             let s = x.at(n[0] as usize)
                 + x.at(n[1] as usize)
                 + x.at(n[2] as usize)
@@ -70,7 +71,7 @@ impl Level {
                 + x.at(n[5] as usize);
             self.coef1[(k - ISOTROPIC) as usize][0] * s
         } else if k < ISOTROPIC {
-            let (c, n) = (&self.coef[k as usize].0, self.nbr(r));
+            let (c, n) = (&self.coef[k as usize].0, &self.rows.nbr[nr]);
             let mut s = 0.0;
             for f in 0..FACES {
                 s += c[f] * x.at(n[f] as usize);
@@ -81,24 +82,25 @@ impl Level {
         }
     }
 
-    /// The relaxed value of the cell of row `r` of `rows`.
+    /// The relaxed value of the cell of row `r` of `rows`, in a class with
+    /// `skip` rows without neighbours before it (`Packed`).
     #[inline]
-    fn relaxed_at<X: Values + ?Sized>(&self, r: usize, x: &X, omega: Real) -> Real {
+    fn relaxed_at<X: Values + ?Sized>(&self, r: usize, skip: usize, x: &X, omega: Real) -> Real {
         let pk = &self.rows;
         let i = pk.cell[r] as usize;
         let k = pk.kind[r];
-        self.relaxed_row(i, self.diag_of(k), k, r, x, omega)
+        self.relaxed_row(i, self.diag_of(k), k, r - skip, x, omega)
     }
 
-    /// The relaxed value of cell i, whose row `r` has diagonal `diag` (without
-    /// λ) and kind `k`.
+    /// The relaxed value of cell i, whose row has diagonal `diag` (without λ),
+    /// kind `k` and neighbours `rows.nbr[nr]`.
     #[inline]
     fn relaxed_row<X: Values + ?Sized>(
         &self,
         i: usize,
         diag: Real,
         k: u32,
-        r: usize,
+        nr: usize,
         x: &X,
         omega: Real,
     ) -> Real {
@@ -107,7 +109,7 @@ impl Level {
         if diag == 0.0 && self.lambda == 0.0 {
             xi
         } else {
-            xi + omega * ((self.b[i] - self.off_diag_row(k, r, x)) / d - xi)
+            xi + omega * ((self.b[i] - self.off_diag_row(k, nr, x)) / d - xi)
         }
     }
 
@@ -121,7 +123,7 @@ impl Level {
                 .clone()
                 .into_par_iter()
                 .with_min_len(1024)
-                .map(|r| self.relaxed_at(r, &self.x[..], omega))
+                .map(|r| self.relaxed_at(r, self.rows.skip[2 + c], &self.x[..], omega))
                 .collect();
             // the rows updated in place: each writes its own cell and reads only itself
             // and the other colour, so every read sees the start-of-half-sweep value;
@@ -130,14 +132,14 @@ impl Level {
             {
                 let xa = as_atomic(&mut x);
                 let me = &*self;
-                let rows = me.safe[c].clone();
+                let (rows, skip) = (me.safe[c].clone(), me.rows.skip[c]);
                 const CHUNK: usize = 4096;
                 (0..rows.len().div_ceil(CHUNK))
                     .into_par_iter()
                     .for_each(|ch| {
                         let a = rows.start + ch * CHUNK;
                         for r in a..(a + CHUNK).min(rows.end) {
-                            let v = me.relaxed_at(r, xa, omega);
+                            let v = me.relaxed_at(r, skip, xa, omega);
                             xa[me.rows.cell[r] as usize].store(v.to_bits(), Relaxed);
                         }
                     });
@@ -149,23 +151,34 @@ impl Level {
         }
     }
 
-    /// r = b − A x on owned cells, row by row in sweep order (streaming the
-    /// rows as a half-sweep does; each cell's value is its own row's).
+    /// r = b − A x on owned cells. Cells are taken in chunks of consecutive
+    /// cells, and in each chunk the rows of each part of each class (cell
+    /// order within a part): the chunk's x, b and r stay in cache while its
+    /// rows stream, instead of every array being read once per colour. Each
+    /// cell's value is its own row's, so any order gives the bits.
     pub(super) fn residual(&mut self, comm: &Comm) {
         self.exchange.run(comm, &mut self.x, 1);
+        let n = self.n_own();
         let mut r = std::mem::take(&mut self.r);
         {
             let ra = as_atomic(&mut r);
             let me = &*self;
             let (pk, x, b, lambda) = (&me.rows, &me.x[..], &me.b, me.lambda);
-            let rows = pk.cell.len();
             const CHUNK: usize = 4096;
-            (0..rows.div_ceil(CHUNK)).into_par_iter().for_each(|ch| {
-                for row in ch * CHUNK..((ch + 1) * CHUNK).min(rows) {
-                    let (i, k) = (pk.cell[row] as usize, pk.kind[row]);
-                    let d = me.diag_of(k);
-                    let v = b[i] - (d + lambda) * x[i] - me.off_diag_row(k, row, x);
-                    ra[i].store(v.to_bits(), Relaxed);
+            (0..n.div_ceil(CHUNK)).into_par_iter().for_each(|ch| {
+                let (c0, c1) = (ch * CHUNK, ((ch + 1) * CHUNK).min(n));
+                for g in 0..8 {
+                    let (a, e) = (pk.group[g] as usize, pk.group[g + 1] as usize);
+                    let cells = &pk.cell[a..e];
+                    let lo = a + cells.partition_point(|&c| (c as usize) < c0);
+                    let hi = a + cells.partition_point(|&c| (c as usize) < c1);
+                    for row in lo..hi {
+                        let (i, k) = (pk.cell[row] as usize, pk.kind[row]);
+                        let d = me.diag_of(k);
+                        let nr = row - pk.skip[g / 2];
+                        let v = b[i] - (d + lambda) * x[i] - me.off_diag_row(k, nr, x);
+                        ra[i].store(v.to_bits(), Relaxed);
+                    }
                 }
             });
         }
@@ -187,7 +200,8 @@ impl Level {
     /// Central gradient of x at owned cell i from its face representatives.
     fn gradient(&self, i: usize) -> [Real; 3] {
         debug_assert!(!self.pos.is_empty(), "no gradient on the finest level");
-        let n = self.nbr(self.pos[i] as usize);
+        // the coarse levels keep every row's neighbours: no rows to skip
+        let n = &self.rows.nbr[self.pos[i] as usize];
         let h = self.h(i);
         std::array::from_fn(|a| {
             let (lo, hi) = (n[2 * a] as usize, n[2 * a + 1] as usize);

@@ -101,16 +101,17 @@ pub struct Level {
 /// last (the order within a class does not change a sweep: its rows read
 /// only values from before it), so that row r's neighbours are
 /// `nbr[r − skip[class]]`, skip counting the sparse rows of the classes
-/// before.
+/// before (the sweeps know each row's class).
 #[derive(Clone, Debug, Default)]
 pub struct Packed {
     pub(super) cell: Vec<u32>,
     pub(super) nbr: Vec<[u32; FACES]>,
     pub(super) kind: Vec<u32>,
-    /// the first row of classes 1, 2, 3, and the rows without neighbours
-    /// before each class
-    class_start: [u32; 3],
-    skip: [u32; 4],
+    /// the rows without neighbours before each class
+    pub(super) skip: [usize; 4],
+    /// the rows of each class's two parts (with and without neighbours),
+    /// each part in cell order: rows `group[g]..group[g + 1]`
+    pub(super) group: [u32; 9],
 }
 
 impl Packed {
@@ -122,14 +123,6 @@ impl Packed {
 impl Level {
     pub fn n_own(&self) -> usize {
         self.layout.n_own
-    }
-
-    /// The face neighbours of row `r` (a row that has them kept).
-    #[inline]
-    pub(super) fn nbr(&self, r: usize) -> &[u32; FACES] {
-        let pk = &self.rows;
-        let c = pk.class_start.iter().filter(|&&s| r >= s as usize).count();
-        &pk.nbr[r - pk.skip[c] as usize]
     }
 
     /// The diagonal (without λ) of the row of kind `k`.
@@ -439,9 +432,9 @@ fn level_from_rows(
     }
     lev.safe = [start[0]..start[2], start[2]..start[4]];
     lev.deferred = [start[4]..start[6], start[6]..start[8]];
-    lev.rows.class_start = [start[2], start[4], start[6]].map(|s| s as u32);
+    lev.rows.group = start.map(|s| s as u32);
     for c in 1..4 {
-        lev.rows.skip[c] = lev.rows.skip[c - 1] + (start[2 * c] - start[2 * c - 1]) as u32;
+        lev.rows.skip[c] = lev.rows.skip[c - 1] + (start[2 * c] - start[2 * c - 1]);
     }
     let mut next = start;
     let mut order = vec![0u32; hi - lo];
