@@ -14,7 +14,7 @@
 //! central gradient (the transfer orders sum to 3 > 2, as multigrid needs for a
 //! second-order operator; Trottenberg, Oosterlee & Schüller 2001, §2.8).
 
-use super::hierarchy::{Level, ISOTROPIC, SAME_CELL, SPARSE};
+use super::hierarchy::{Level, ISOTROPIC, SAME_CELL, SPARSE, SPREAD};
 use math::{Real, FACES};
 use parallel::Comm;
 use rayon::prelude::*;
@@ -220,10 +220,21 @@ impl Level {
 pub(super) fn restrict(comm: &Comm, fine: &mut Level, coarse: &mut Level) {
     fine.exchange.run(comm, &mut fine.r, 1);
     let n = coarse.n_own();
-    let (off, src, r) = (&coarse.restrict_off, &coarse.restrict_src, &fine.r);
+    let (first, count, src, r) = (
+        &coarse.restrict_first,
+        &coarse.restrict_n,
+        &coarse.restrict_src,
+        &fine.r,
+    );
     coarse.b[..n].par_iter_mut().enumerate().for_each(|(c, b)| {
-        let (a, e) = (off[c] as usize, off[c + 1] as usize);
-        *b = src[a..e].iter().map(|&s| r[s as usize]).sum::<Real>() / (e - a) as Real;
+        let (f, k) = (first[c], count[c] as usize);
+        let sum: Real = if f & SPREAD == 0 {
+            r[f as usize..f as usize + k].iter().sum()
+        } else {
+            let a = (f & !SPREAD) as usize;
+            src[a..a + k].iter().map(|&s| r[s as usize]).sum()
+        };
+        *b = sum / k as Real;
     });
     coarse.x.iter_mut().for_each(|v| *v = 0.0);
 }

@@ -27,6 +27,8 @@ pub(super) const SPARSE: u32 = 1 << 31;
 /// the smoother streams the neighbour indices alone.
 pub(super) const ISOTROPIC: u32 = 1 << 30;
 pub(super) const SAME_CELL: u8 = u8::MAX;
+/// `Level::restrict_first` with this bit: the sources are listed.
+pub(super) const SPREAD: u32 = 1 << 31;
 
 /// A level's rows by kind: the cost of a sweep is about one gather per entry.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
@@ -69,8 +71,13 @@ pub struct Level {
     pub(super) safe: [Range<usize>; 2],
     /// per colour: the rows of the cells that touch their own colour
     pub(super) deferred: [Range<usize>; 2],
-    /// restriction from the finer level: per owned cell, its sources there
-    pub(super) restrict_off: Vec<u32>,
+    /// restriction from the finer level: per owned cell, its sources there,
+    /// `restrict_n` of them from local cell `restrict_first` on (children are
+    /// consecutive in Morton order), or, with `SPREAD` set, listed in
+    /// `restrict_src` from the index in the other bits (children not all
+    /// consecutive locally: some in the ghost layer)
+    pub(super) restrict_first: Vec<u32>,
+    pub(super) restrict_n: Vec<u8>,
     pub(super) restrict_src: Vec<u32>,
     /// prolongation from the coarser level: per owned cell, the coarse cell and the
     /// child octant (bit d set = upper half on axis d), or SAME_CELL
@@ -166,7 +173,8 @@ impl Level {
             + self.coef.len() * size_of::<([Real; FACES], Real)>()
             + self.coef1.len() * size_of::<[Real; 2]>()
             + self.sparse.bytes()
-            + self.restrict_off.len() * 4
+            + self.restrict_first.len() * 4
+            + self.restrict_n.len()
             + self.restrict_src.len() * 4
             + self.parent.len() * 5
             + self.layout.ghosts.len() * 8
@@ -362,7 +370,8 @@ fn level_from_rows(
         sparse: Sparse::default(),
         safe: [0..0, 0..0],
         deferred: [0..0, 0..0],
-        restrict_off: Vec::new(),
+        restrict_first: Vec::new(),
+        restrict_n: Vec::new(),
         restrict_src: Vec::new(),
         parent: Vec::new(),
         octant: Vec::new(),
@@ -455,11 +464,8 @@ fn level_from_rows(
         lev.rows.kind.push(kinds[m]);
     }
     if li > 0 {
-        lev.restrict_off.push(0);
-        for &(s, n) in &maps[li - 1][lo..hi] {
-            lev.restrict_src.extend((s..s + n).map(|_| 0u32)); // filled by `link_levels`
-            lev.restrict_off.push(lev.restrict_src.len() as u32);
-        }
+        // the sources themselves are filled by `link_levels`
+        lev.restrict_n = maps[li - 1][lo..hi].iter().map(|&(_, n)| n as u8).collect();
     }
     lev.layout = layout;
     lev.exchange = exchange;
@@ -475,17 +481,23 @@ fn link_levels(levels: &mut [Level], trees: &[Tree], maps: &[Vec<(usize, usize)>
             levels[li].layout.lo,
             levels[li].layout.lo + levels[li].layout.n_own,
         );
-        let mut src = Vec::with_capacity(levels[li].restrict_src.len());
+        let (mut first, mut src) = (Vec::with_capacity(hi_c - lo_c), Vec::new());
         for &(s, n) in &maps[li - 1][lo_c..hi_c] {
-            for g in s..s + n {
-                src.push(
-                    levels[li - 1]
-                        .layout
-                        .local(g)
-                        .expect("child in ghost layer") as u32,
-                );
+            let local = |g: usize| {
+                levels[li - 1]
+                    .layout
+                    .local(g)
+                    .expect("child in ghost layer") as u32
+            };
+            let l0 = local(s);
+            if (s..s + n).all(|g| local(g) == l0 + (g - s) as u32) {
+                first.push(l0);
+            } else {
+                first.push(SPREAD | src.len() as u32);
+                src.extend((s..s + n).map(local));
             }
         }
+        levels[li].restrict_first = first;
         levels[li].restrict_src = src;
         let fine = &trees[li - 1];
         let (flo, fhi) = (
