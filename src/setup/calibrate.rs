@@ -98,6 +98,9 @@ pub fn filter(case: &Case, file: &str) -> Result<FilterParams, CaseError> {
         )
     })?;
     let kernel = match k.kernel.as_str() {
+        "gaussian" if k.diffusion == "explicit" => Kernel::GaussianExplicit {
+            sigma: k.kernel_width,
+        },
         "gaussian" => Kernel::Gaussian {
             sigma: k.kernel_width,
             steps: k.diffusion_steps as usize,

@@ -85,6 +85,9 @@ pub fn params(c: &Checker, case: &Case) -> Result<MesoParams, CaseError> {
     }
     let kernel = match t.kernel.as_str() {
         "bounding_cube" => Kernel::BoundingCube,
+        _ if t.diffusion == "explicit" => Kernel::GaussianExplicit {
+            sigma: t.kernel_width,
+        },
         _ => Kernel::Gaussian {
             sigma: t.kernel_width,
             steps: t.diffusion_steps as usize,

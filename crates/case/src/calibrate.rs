@@ -44,6 +44,9 @@ pub struct CalibrateSpec {
     /// The Gaussian's standard deviation in diameters.
     #[serde(default = "kernel_width")]
     pub kernel_width: Real,
+    /// How the Gaussian's diffusion steps: "implicit" or "explicit".
+    #[serde(default = "diffusion")]
+    pub diffusion: String,
     /// Implicit diffusion steps of the Gaussian.
     #[serde(default = "diffusion_steps")]
     pub diffusion_steps: u32,
@@ -109,6 +112,9 @@ fn kernel() -> String {
 }
 fn kernel_width() -> Real {
     1.5
+}
+fn diffusion() -> String {
+    "explicit".into()
 }
 fn diffusion_steps() -> u32 {
     4

@@ -21,6 +21,8 @@ pub struct TwelSpec {
     pub kernel: String,
     /// The Gaussian's standard deviation in grain diameters.
     pub kernel_width: Real,
+    /// How the Gaussian's diffusion steps: "implicit" or "explicit".
+    pub diffusion: String,
     /// Implicit diffusion steps of the Gaussian.
     pub diffusion_steps: u32,
     /// Meso cell edge in grain diameters; 0: from `mesh.level`.
@@ -44,6 +46,7 @@ impl Default for TwelSpec {
         TwelSpec {
             kernel: "gaussian".into(),
             kernel_width: 1.5,
+            diffusion: "explicit".into(),
             diffusion_steps: 4,
             cell_size: 0.0,
             diameter: 0.0,

@@ -10,6 +10,9 @@ use super::spec::Case;
 use super::twel::{TwelSpec, CLOSURES, KERNELS};
 use math::Real;
 
+/// The Gaussian's diffusion schemes (`twel::projection::diffuse`).
+pub const DIFFUSIONS: [&str; 2] = ["implicit", "explicit"];
+
 /// The Gaussian's floor: the bounding cube's own width, 1/√12 diameters.
 pub const KERNEL_WIDTH_MIN: Real = 0.288_675_134_594_812_9;
 
@@ -191,13 +194,31 @@ pub fn twel(c: &Checker, t: &TwelSpec, case: &Case) -> Result<(), CaseError> {
             )),
         )?;
         c.ensure(
-            (1..=64).contains(&t.diffusion_steps),
-            "twel.diffusion_steps",
-            t.diffusion_steps,
+            DIFFUSIONS.contains(&t.diffusion.as_str()),
+            "twel.diffusion",
+            format!("{:?}", t.diffusion),
             None,
         )?;
+        if t.diffusion == "explicit" {
+            if c.index.contains("twel.diffusion_steps") {
+                return Err(c.error(
+                    c.index.line_of("twel.diffusion_steps"),
+                    "twel.diffusion_steps",
+                    "(set)",
+                    "only with diffusion = \"implicit\" (the explicit scheme takes the steps its stability asks)"
+                        .into(),
+                ));
+            }
+        } else {
+            c.ensure(
+                (1..=64).contains(&t.diffusion_steps),
+                "twel.diffusion_steps",
+                t.diffusion_steps,
+                None,
+            )?;
+        }
     } else {
-        for key in ["twel.kernel_width", "twel.diffusion_steps"] {
+        for key in ["twel.kernel_width", "twel.diffusion", "twel.diffusion_steps"] {
             if c.index.contains(key) {
                 return Err(c.error(
                     c.index.line_of(key),

@@ -219,6 +219,12 @@ impl Multigrid {
         };
     }
 
+    /// max |A_ii − λ| over the finest level's cells on all ranks: the diagonal
+    /// of the operator without its shift (an explicit step's stability bound).
+    pub fn diagonal_max(&self) -> Real {
+        self.diag_max
+    }
+
     /// The tree revision this solver was built for.
     pub fn revision(&self) -> u64 {
         self.revision

@@ -94,6 +94,7 @@ fn main() {
             sigma: 1.5,
             steps: 3,
         },
+        Kernel::GaussianExplicit { sigma: 1.5 },
     ] {
         let params = ProjectionParams {
             kernel,

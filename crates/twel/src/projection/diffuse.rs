@@ -4,19 +4,26 @@
 //! Gaussian of variance 2τ per axis; started from the bounding-cube field
 //! (variance d²/12 per axis), τ = (σ² − d²/12)/2 gives the kernel the variance σ².
 //!
-//! n implicit steps Δτ = τ/n, each (I − Δτ L) φ* = φⁿ by the project's
-//! multigrid (β = 1, λ = −1/Δτ, zero-flux walls, periodic axes from the domain,
-//! any partition), then the update in flux form, φⁿ⁺¹ = φⁿ + Δτ L φ*, with L the
-//! multigrid's conservative finite-volume operator (its fluxes telescope across
-//! level jumps): Σ V φ is kept to round-off whatever the solver's tolerance, at
-//! walls, periodic sides and rank boundaries. On a uniform mesh the discrete
-//! second moment grows by exactly 2Δτ per axis per step (Σ V x² Lφ = Σ V φ L x²
-//! and L x² = 2), so the kernel's variance is the starting cube's, on the cells'
-//! centres, plus 2τ.
+//! Both schemes step Δτ = τ/n with L, the multigrid's conservative
+//! finite-volume operator (zero-flux walls, periodic axes from the domain, any
+//! partition; its fluxes telescope across level jumps), and update in flux form
+//! φⁿ⁺¹ = φⁿ + Δτ L φ*: Σ V φ is kept to round-off, at walls, periodic sides and
+//! rank boundaries, whatever else. On a uniform mesh the discrete second moment
+//! grows by exactly 2Δτ per axis per step (Σ V x² Lφ = Σ V φ L x² and L x² = 2),
+//! so the kernel's variance is the starting cube's, on the cells' centres, plus 2τ.
 //!
-//! The n-step kernel has the symbol (1 + Δτ k²)⁻ⁿ against the Gaussian's
-//! e^(−τk²): the same variance, an excess kurtosis 3/n per axis and tails
-//! ∝ e^(−r/√Δτ); n ≥ 4 keeps it within 0.75 of a Gaussian's shape.
+//! - **implicit** (Sun & Xiao's): n steps, each (I − Δτ L) φ* = φⁿ by the
+//!   multigrid (β = 1, λ = −1/Δτ). The symbol (1 + Δτ k²)⁻ⁿ against the
+//!   Gaussian's e^(−τk²): the same variance, an excess kurtosis 3/n per axis and
+//!   tails ∝ e^(−r/√Δτ); n ≥ 4 keeps it within 0.75 of a Gaussian's shape.
+//! - **explicit**: φ* = φⁿ (forward Euler), with n = ⌈2τ max|L_ii|⌉ steps so
+//!   that every cell keeps at least half of its own content each step
+//!   (1 − Δτ|L_ii| ≥ ½): on a uniform mesh all weights are then positive and the
+//!   field stays within its bounds. Per axis the excess kurtosis is
+//!   (h² − 6Δτ)/(2τ) (cumulants of the three-point step add), 0.39 for
+//!   σ = 1.5 d on cells of 1.25 d against the implicit 4 steps' 0.75, and the
+//!   support is finite (n cells each way). A step is one product with L, not a
+//!   solve: about a tenth of the implicit scheme's work at the same σ.
 
 use super::super::error::ProjectionError;
 use math::Real;
@@ -24,11 +31,21 @@ use multigrid::{Multigrid, Params, Problem, Side};
 use octree::Tree;
 use parallel::{Comm, Partition};
 
-/// A diffusion over τ in `steps` implicit steps, built for one tree and partition.
+/// How the diffusion steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scheme {
+    /// this many backward-Euler steps, each a multigrid solve
+    Implicit(usize),
+    /// forward-Euler steps, as many as keep each cell's own share ≥ ½
+    Explicit,
+}
+
+/// A diffusion over τ, built for one tree and partition.
 pub struct Diffusion {
     mg: Multigrid,
     dtau: Real,
     steps: usize,
+    implicit: bool,
 }
 
 /// What the diffusions of a projection did.
@@ -38,6 +55,8 @@ pub struct DiffusionStats {
     pub cycles: usize,
     /// largest relative residual a solve stopped at
     pub residual: Real,
+    /// diffusion steps of either scheme (an implicit one is one solve)
+    pub steps: usize,
 }
 
 impl Diffusion {
@@ -46,27 +65,47 @@ impl Diffusion {
         tree: &Tree,
         part: &Partition,
         tau: Real,
-        steps: usize,
+        scheme: Scheme,
         tolerance: Real,
     ) -> Diffusion {
-        let dtau = tau / steps as Real;
         let beta = |_: [Real; 3]| 1.0;
-        let problem = Problem {
-            beta: &beta,
-            lambda: -1.0 / dtau,
-            sides: [Side::Neumann; 6],
-            boundary_value: None,
-        };
         let params = Params {
             tolerance,
             ..Params::default()
         };
-        Diffusion {
-            mg: Multigrid::new(comm, tree, part, &problem, params),
-            dtau,
-            steps,
+        let build = |lambda: Real| {
+            let problem = Problem {
+                beta: &beta,
+                lambda,
+                sides: [Side::Neumann; 6],
+                boundary_value: None,
+            };
+            Multigrid::new(comm, tree, part, &problem, params.clone())
+        };
+        match scheme {
+            Scheme::Implicit(steps) => {
+                let dtau = tau / steps as Real;
+                Diffusion {
+                    mg: build(-1.0 / dtau),
+                    dtau,
+                    steps,
+                    implicit: true,
+                }
+            }
+            Scheme::Explicit => {
+                let mg = build(0.0);
+                // the same count on every rank: the bound is a global maximum
+                let steps = ((2.0 * tau * mg.diagonal_max()).ceil() as usize).max(1);
+                Diffusion {
+                    mg,
+                    dtau: tau / steps as Real,
+                    steps,
+                    implicit: false,
+                }
+            }
         }
     }
+
 
     /// Spreads `phi` (owned cells) in place.
     pub fn apply(
@@ -75,6 +114,16 @@ impl Diffusion {
         phi: &mut [Real],
         stats: &mut DiffusionStats,
     ) -> Result<(), ProjectionError> {
+        if !self.implicit {
+            for _ in 0..self.steps {
+                let lx = self.mg.apply(comm, phi);
+                for (p, l) in phi.iter_mut().zip(&lx) {
+                    *p += self.dtau * l;
+                }
+            }
+            stats.steps += self.steps;
+            return Ok(());
+        }
         let lambda = -1.0 / self.dtau;
         for _ in 0..self.steps {
             let f: Vec<Real> = phi.iter().map(|p| lambda * p).collect();
@@ -93,6 +142,7 @@ impl Diffusion {
                 *p += self.dtau * l;
             }
         }
+        stats.steps += self.steps;
         Ok(())
     }
 }

@@ -79,6 +79,20 @@ pub enum Kernel {
     /// `steps` implicit diffusion steps from the bounding cube
     #[serde(rename = "gaussian")]
     Gaussian { sigma: Real, steps: usize },
+    /// the same Gaussian by explicit diffusion steps, as many as its stability
+    /// asks (`diffuse`: about a tenth of the implicit scheme's work)
+    #[serde(rename = "gaussian_explicit")]
+    GaussianExplicit { sigma: Real },
+}
+
+impl Kernel {
+    /// The Gaussian's width in diameters (None: the bounding cube).
+    pub fn sigma(&self) -> Option<Real> {
+        match *self {
+            Kernel::BoundingCube => None,
+            Kernel::Gaussian { sigma, .. } | Kernel::GaussianExplicit { sigma } => Some(sigma),
+        }
+    }
 }
 
 /// What a projection is built with.
@@ -139,9 +153,20 @@ impl Projection {
             });
         }
         let (lo, hi) = part.range(tree.leaves(), comm.rank());
-        let diffusion = match params.kernel {
+        let scheme = match params.kernel {
             Kernel::BoundingCube => None,
-            Kernel::Gaussian { sigma, steps } => {
+            Kernel::Gaussian { steps: 0, .. } => {
+                return Err(ProjectionError::Param {
+                    key: "steps",
+                    value: 0.0,
+                    allowed: "at least 1 diffusion step".into(),
+                });
+            }
+            Kernel::Gaussian { steps, .. } => Some(diffuse::Scheme::Implicit(steps)),
+            Kernel::GaussianExplicit { .. } => Some(diffuse::Scheme::Explicit),
+        };
+        let diffusion = match (scheme, params.kernel.sigma()) {
+            (Some(scheme), Some(sigma)) => {
                 let floor = 1.0 / 12f64.sqrt();
                 if !(sigma.is_finite() && sigma > floor) {
                     return Err(ProjectionError::Param {
@@ -150,13 +175,6 @@ impl Projection {
                         allowed: format!(
                             "in diameters, finite and > 1/√12 = {floor:.4} (the bounding cube's own width)"
                         ),
-                    });
-                }
-                if steps == 0 {
-                    return Err(ProjectionError::Param {
-                        key: "steps",
-                        value: 0.0,
-                        allowed: "at least 1 diffusion step".into(),
                     });
                 }
                 if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
@@ -172,10 +190,11 @@ impl Projection {
                     tree,
                     part,
                     tau,
-                    steps,
+                    scheme,
                     params.tolerance,
                 ))
             }
+            _ => None,
         };
         Ok(Projection {
             params,

@@ -68,12 +68,13 @@ fn params(kernel: Kernel) -> ProjectionParams {
     }
 }
 
-const KERNELS: [Kernel; 2] = [
+const KERNELS: [Kernel; 3] = [
     Kernel::BoundingCube,
     Kernel::Gaussian {
         sigma: 1.5,
         steps: 3,
     },
+    Kernel::GaussianExplicit { sigma: 1.5 },
 ];
 
 /// Exact identity: Σ_cells (1−ε) V = Σ_p V_p, i.e. Σ ε V + Σ V_p = V_domain, to
@@ -301,30 +302,55 @@ fn gaussian_second_moment_is_sigma_squared() {
         let s = bc.shares(&tree, &g).unwrap();
         let mut st = DiffusionStats::default();
         let m_bc = moments(&bc.solid_fraction(mesh, &g, &s, &mut st).unwrap());
-        let mut gk = Projection::new(
-            mesh,
-            ProjectionParams {
-                kernel: Kernel::Gaussian { sigma, steps: 4 },
-                diameter: d,
-                tolerance: 1e-12,
-            },
-        )
-        .unwrap();
-        let m_gk = moments(&gk.solid_fraction(mesh, &g, &s, &mut st).unwrap());
-        for a in 0..3 {
-            let exact = m_bc[a] + s2 - d * d / 12.0;
-            assert!(
-                (m_gk[a] - exact).abs() < 2e-4 * s2,
-                "axis {a}: {} vs {exact}",
-                m_gk[a]
-            );
-            assert!(
-                (m_gk[a] - s2).abs() <= 0.25 * h * h,
-                "axis {a}: {} vs σ² {s2}",
-                m_gk[a]
-            );
+        // the implicit kernel's tails reach the walls (8e-5 of the moment); the
+        // explicit one's fall as a Gaussian's (a sum of n = 94 independent
+        // steps): beyond 6σ lies erfc(6/√2)/2 = 1e-9 of the mass, which the
+        // walls fold back at some 36σ², a few 1e-8 of the moment
+        let schemes = [
+            (Kernel::Gaussian { sigma, steps: 4 }, 2e-4),
+            (Kernel::GaussianExplicit { sigma }, 1e-7),
+        ];
+        for (kernel, tol) in schemes {
+            let mut gk = Projection::new(
+                mesh,
+                ProjectionParams {
+                    kernel,
+                    diameter: d,
+                    tolerance: 1e-12,
+                },
+            )
+            .unwrap();
+            let mut st = DiffusionStats::default();
+            let phi = gk.solid_fraction(mesh, &g, &s, &mut st).unwrap();
+            let m_gk = moments(&phi);
+            for a in 0..3 {
+                let exact = m_bc[a] + s2 - d * d / 12.0;
+                assert!(
+                    (m_gk[a] - exact).abs() < tol * s2,
+                    "{kernel:?} axis {a}: {} vs {exact}",
+                    m_gk[a]
+                );
+                assert!(
+                    (m_gk[a] - s2).abs() <= 0.25 * h * h,
+                    "{kernel:?} axis {a}: {} vs σ² {s2}",
+                    m_gk[a]
+                );
+            }
+            match kernel {
+                Kernel::Gaussian { .. } => {
+                    assert!(st.solves == 4 && st.residual < 1e-11, "{st:?}")
+                }
+                _ => {
+                    // n = ⌈2τ · 6/h²⌉ forward steps, each keeping a cell's own half:
+                    // every weight positive, so no cell below zero
+                    let tau = 0.5 * (s2 - d * d / 12.0);
+                    let n = (2.0 * tau * 6.0 / (h * h)).ceil() as usize;
+                    assert!(st.solves == 0 && st.steps == n, "{st:?}, n = {n}");
+                    let low = phi.iter().fold(Real::INFINITY, |m, &v| m.min(v));
+                    assert!(low >= 0.0, "smallest φ {low}");
+                }
+            }
         }
-        assert!(st.solves == 4 && st.residual < 1e-11, "{st:?}");
     }
 }
 
