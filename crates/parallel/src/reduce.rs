@@ -30,10 +30,7 @@ where
     }
     let e = exponent(max);
     let scale = 2f64.powi(FRACTION_BITS - e);
-    let local: i128 = (0..n)
-        .into_par_iter()
-        .map(|i| (f(i) * scale).round() as i128)
-        .sum();
+    let local: i128 = (0..n).into_par_iter().map(|i| quantise(f(i) * scale)).sum();
     let parts = comm.allgatherv(&[local as u64, (local >> 64) as u64]);
     let total: i128 = parts
         .chunks(2)
@@ -62,7 +59,7 @@ where
     let scale = 2f64.powi(FRACTION_BITS - exponent(max));
     let mut local = vec![0i128; n_bins];
     for i in 0..n {
-        local[bin(i)] += (f(i) * scale).round() as i128;
+        local[bin(i)] += quantise(f(i) * scale);
     }
     let words: Vec<u64> = local
         .iter()
@@ -120,7 +117,7 @@ where
         for c in 0..K {
             let k = b * K + c;
             if scale[k] > 0.0 {
-                local[k] += (v[c] * scale[k]).round() as i128;
+                local[k] += quantise(v[c] * scale[k]);
             }
         }
     }
@@ -174,6 +171,37 @@ pub fn checksum(comm: &Comm, keys: &[octree::Key], v: &[f64]) -> u64 {
     comm.allgatherv(&[local])
         .iter()
         .fold(0u64, |a, b| a.wrapping_add(*b))
+}
+
+/// `v.round() as i128` for finite |v| < 2¹²⁷ (the nearest integer, ties away
+/// from zero), without the library's rounding call and software conversion:
+/// below 2⁵² through the hardware's truncation to i64, above it (where v is an
+/// integer) from its bits. The same integers, so the same sums, at a fraction
+/// of the cost.
+#[inline]
+fn quantise(v: f64) -> i128 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    if v.abs() < TWO_52 {
+        let t = v as i64; // towards zero, exact here
+        let frac = v - t as f64; // exact: v and t share their integer bits
+        let r = if frac >= 0.5 {
+            t + 1
+        } else if frac <= -0.5 {
+            t - 1
+        } else {
+            t
+        };
+        r as i128
+    } else {
+        let bits = v.to_bits();
+        let shift = ((bits >> 52) & 0x7ff) as u32 - 1075; // ≥ 0 from 2⁵² on
+        let mag = (((bits & ((1u64 << 52) - 1)) | (1u64 << 52)) as i128) << shift;
+        if v < 0.0 {
+            -mag
+        } else {
+            mag
+        }
+    }
 }
 
 /// e such that 2^(e-1) <= x < 2^e for finite x > 0.
@@ -253,6 +281,33 @@ mod tests {
         for k in 0..7 {
             let naive: f64 = v.iter().skip(k).step_by(7).sum();
             assert!((a[k] - naive).abs() < 1e-12);
+        }
+    }
+
+    /// Exact reference: the standard library's `round` and conversion, on ties
+    /// (k + ½), their neighbours, negatives, and values from 2⁻³ to 2¹²⁰.
+    #[test]
+    fn quantise_is_round_then_convert() {
+        let mut vals = vec![0.0, -0.0, 0.5, -0.5, 1.5, -2.5, 0.49999999999999994];
+        for e in -3..120 {
+            let b = 2f64.powi(e);
+            for m in [1.0, 1.5, 1.25, 1.9999999999999998, 1.0000000000000002, 1.7] {
+                for x in [b * m, b * m + 0.5, b * m - 0.5] {
+                    vals.extend([
+                        x,
+                        -x,
+                        f64::from_bits(x.to_bits() + 1),
+                        f64::from_bits(x.to_bits().wrapping_sub(1)),
+                    ]);
+                }
+            }
+        }
+        for k in 0..10_000u64 {
+            let x = (k as f64 * 0.618_033_988_749_895).fract() * 2f64.powi((k % 100) as i32 - 10);
+            vals.extend([x, -x]);
+        }
+        for v in vals.into_iter().filter(|v| v.is_finite()) {
+            assert_eq!(quantise(v), v.round() as i128, "{v:e}");
         }
     }
 
