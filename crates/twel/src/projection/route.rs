@@ -37,21 +37,37 @@ pub fn add_to_owners(
     } else {
         (comm.alltoallv(&idx), comm.alltoallv(&val))
     };
-    // (leaf, grain id, first value's bits, buffer, row)
-    let mut rows: Vec<(u64, u64, u64, usize, usize)> = Vec::new();
+    // the rows by owned leaf (a counting sort), then each leaf's few rows by
+    // (grain id, first value's bits): the order of one sort by (leaf, id, bits)
+    let mut start = vec![0usize; n_own + 1];
+    for ir in &idx {
+        for k in 0..ir.len() / 2 {
+            start[ir[2 * k] as usize - lo + 1] += 1;
+        }
+    }
+    for l in 0..n_own {
+        start[l + 1] += start[l];
+    }
+    let mut fill = start.clone();
+    // (grain id, first value's bits, buffer, row)
+    let mut rows = vec![(0u64, 0u64, 0usize, 0usize); start[n_own]];
     for (r, (ir, vr)) in idx.iter().zip(&val).enumerate() {
         for k in 0..ir.len() / 2 {
             let first = vr.get(k * stride).map_or(0, |v| v.to_bits());
-            rows.push((ir[2 * k], ir[2 * k + 1], first, r, k));
+            let l = ir[2 * k] as usize - lo;
+            rows[fill[l]] = (ir[2 * k + 1], first, r, k);
+            fill[l] += 1;
         }
     }
-    rows.sort_unstable_by_key(|e| (e.0, e.1, e.2));
     let mut own = vec![0.0; n_own * stride];
-    for &(g, _, _, r, k) in &rows {
-        let l = g as usize - lo;
-        let v = &val[r][k * stride..(k + 1) * stride];
-        for (o, x) in own[l * stride..(l + 1) * stride].iter_mut().zip(v) {
-            *o += x;
+    for l in 0..n_own {
+        let leaf = &mut rows[start[l]..start[l + 1]];
+        leaf.sort_unstable_by_key(|e| (e.0, e.1));
+        for &(_, _, r, k) in leaf.iter() {
+            let v = &val[r][k * stride..(k + 1) * stride];
+            for (o, x) in own[l * stride..(l + 1) * stride].iter_mut().zip(v) {
+                *o += x;
+            }
         }
     }
     own
