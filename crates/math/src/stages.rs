@@ -24,6 +24,19 @@ impl Stages {
         }
         out
     }
+
+    /// The seconds of stage `name` so far (0 if it never ran).
+    pub fn seconds_of(&self, name: &str) -> f64 {
+        self.names
+            .iter()
+            .position(|n| *n == name)
+            .map_or(0.0, |i| self.seconds[i])
+    }
+
+    /// The seconds of every stage.
+    pub fn total(&self) -> f64 {
+        self.seconds.iter().sum()
+    }
 }
 
 impl std::fmt::Display for Stages {

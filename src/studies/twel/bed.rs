@@ -239,6 +239,8 @@ pub struct Variant {
     pub grains: u64,
     pub steps: u64,
     pub sub_steps: u64,
+    /// the stages of every step over its `dem` stage (the coupling's cost in DEM units)
+    pub coupled_over_dem: Real,
     pub max_volume_defect: Real,
     pub wall_s: Real,
 }

@@ -161,6 +161,7 @@ pub fn run_text(
         grains: dem.global_count(comm),
         steps: flow.step,
         sub_steps: meso.sub_steps,
+        coupled_over_dem: meso.stages.total() / meso.stages.seconds_of("dem"),
         max_volume_defect,
         wall_s: start.elapsed().as_secs_f64(),
     })
@@ -236,6 +237,12 @@ fn figures(name: &str, v: &Variant, gate: Real) -> Vec<Figure> {
             "reported",
         ),
         reported("cell-steps/s", c as Real * s as Real / w, 0.0, "reported"),
+        reported(
+            "coupled step / its DEM sub-steps (time)",
+            v.coupled_over_dem,
+            2.0,
+            "goal: at most 2, the DEM's own work the unit (reported)",
+        ),
     ];
     for z in [2.5, 5.0, 10.0, 15.0, 20.0, 25.0] {
         if let Some(p) = v
