@@ -214,3 +214,59 @@ fn a_dominant_shift_is_solved_by_sweeps_to_the_v_cycles_answer() {
     assert!(st_s.cycles <= 10, "{} passes of sweeps", st_s.cycles);
     assert!(st_v.cycles >= 1);
 }
+
+/// A domain of 5 × 5 × 18 roots (the fluidized beds'): its root level (450
+/// cells) is solved by LU factors, not sweeps (`multigrid::coarse`). Against
+/// exact solutions: φ = cos(2πx/5) cos(2πy/5) sin(πz/18) with periodic x, y,
+/// Dirichlet at z = 0 and 18, ∇²φ = −π²(8/25 + 1/324)φ, second order between
+/// two meshes; and the same φ's x, y part with zero-flux z walls (singular,
+/// λ = 0: the solution of zero mean), second order too; V-cycles divide the
+/// residual by at least 10 each on average in both, as with the sweeps.
+#[test]
+fn many_roots_are_solved_directly_at_second_order() {
+    use std::f64::consts::PI;
+    let c = Comm::Serial;
+    for dirichlet in [true, false] {
+        let mut errs = Vec::new();
+        for l in [1u8, 2] {
+            let dom = Domain::new([5, 5, 18], [0.0; 3], 1.0, [true, true, false]).unwrap();
+            let tree = Tree::uniform(dom, l);
+            let part = Partition::uniform(&tree, 1);
+            let beta = |_x: [f64; 3]| 1.0;
+            let side = if dirichlet {
+                Side::Dirichlet
+            } else {
+                Side::Neumann
+            };
+            let problem = problem(&beta, 0.0, side);
+            let mut mg = Multigrid::new(&c, &tree, &part, &problem, params());
+            let k2 = 8.0 * PI * PI / 25.0;
+            let ex = |x: [f64; 3]| {
+                let xy = (2.0 * PI * x[0] / 5.0).cos() * (2.0 * PI * x[1] / 5.0).cos();
+                if dirichlet {
+                    xy * (PI * x[2] / 18.0).sin()
+                } else {
+                    xy * (PI * x[2] / 18.0).cos()
+                }
+            };
+            let lap = k2 + PI * PI / 324.0;
+            let f: Vec<f64> = (0..tree.len()).map(|i| -lap * ex(tree.centre(i))).collect();
+            let mut x = vec![0.0; tree.len()];
+            let st = mg.solve(&c, &f, &mut x).unwrap();
+            assert!(
+                st.mean_reduction() >= 10.0,
+                "dirichlet {dirichlet}, level {l}: factors {:?}",
+                st.factors
+            );
+            let e = (0..tree.len())
+                .map(|i| (x[i] - ex(tree.centre(i))).abs())
+                .fold(0.0, f64::max);
+            errs.push(e);
+        }
+        let order = (errs[0] / errs[1]).log2();
+        assert!(
+            order >= 1.8,
+            "dirichlet {dirichlet}: max-norm order {order} ({errs:?})"
+        );
+    }
+}

@@ -218,7 +218,11 @@ pub fn twel(c: &Checker, t: &TwelSpec, case: &Case) -> Result<(), CaseError> {
             )?;
         }
     } else {
-        for key in ["twel.kernel_width", "twel.diffusion", "twel.diffusion_steps"] {
+        for key in [
+            "twel.kernel_width",
+            "twel.diffusion",
+            "twel.diffusion_steps",
+        ] {
             if c.index.contains(key) {
                 return Err(c.error(
                     c.index.line_of(key),

@@ -56,7 +56,51 @@ fn as_atomic(x: &mut [Real]) -> &[AtomicU64] {
     unsafe { &*(x as *mut [Real] as *const [AtomicU64]) }
 }
 
+/// A probe of a row: records the cells it reads, or reads 1 at one cell only.
+struct Probe {
+    one: usize,
+    seen: std::cell::RefCell<Vec<usize>>,
+}
+
+impl Values for Probe {
+    fn at(&self, j: usize) -> Real {
+        self.seen.borrow_mut().push(j);
+        if j == self.one {
+            1.0
+        } else {
+            0.0
+        }
+    }
+}
+
 impl Level {
+    /// The entries (local column, a_ij) of owned cell `i`'s row, λ included,
+    /// on a coarse level (whose rows all keep their neighbours), read by
+    /// probing the row kernel itself: the columns it reads, then each one's
+    /// coefficient from a unit vector there.
+    pub(super) fn row_entries(&self, i: usize) -> Vec<(usize, Real)> {
+        debug_assert!(!self.pos.is_empty(), "row entries of a coarse level only");
+        let r = self.pos[i] as usize;
+        let k = self.rows.kind[r];
+        let probe = |one: usize| Probe {
+            one,
+            seen: std::cell::RefCell::new(Vec::new()),
+        };
+        let cols = probe(usize::MAX);
+        self.off_diag_row(k, r, &cols);
+        let mut cols = cols.seen.into_inner();
+        cols.sort_unstable();
+        cols.dedup();
+        let mut out = vec![(i, self.diag_of(k) + self.lambda)];
+        for j in cols {
+            let a = self.off_diag_row(k, r, &probe(j));
+            if a != 0.0 {
+                out.push((j, a));
+            }
+        }
+        out
+    }
+
     /// Σ_{j≠i} a_ij x_j of a row of kind `k` whose face neighbours (if it
     /// keeps them) are `rows.nbr[nr]`.
     #[inline]

@@ -7,6 +7,7 @@
 //! compatible space and the solution has zero mean. A solve returns its statistics
 //! or `MgError::NoConvergence` with the numbers; it never stops silently.
 
+mod coarse;
 mod cycle;
 mod hierarchy;
 pub mod sparse;
@@ -132,6 +133,9 @@ pub struct Multigrid {
     has_dirichlet: bool,
     /// the Dirichlet lifting (owned cell, coefficient × boundary value)
     lift: Vec<(u32, Real)>,
+    /// the root level's factors (`coarse`), built at its first V-cycle and
+    /// again when λ changes
+    direct: Option<coarse::Direct>,
 }
 
 impl Multigrid {
@@ -200,6 +204,7 @@ impl Multigrid {
             lambda: problem.lambda,
             has_dirichlet,
             lift: Vec::new(),
+            direct: None,
         };
         mg.set_boundary_values(problem.boundary_value);
         mg
@@ -273,6 +278,20 @@ impl Multigrid {
                     (lev, b)
                 };
                 lev.b = b;
+            }
+            let n_roots = self.levels[l].n_global;
+            if l > 0
+                && self.params.coarse_sweeps == 0
+                && (coarse::DIRECT_MIN..=coarse::DIRECT_MAX).contains(&n_roots)
+            {
+                let lambda = self.levels[l].lambda;
+                if self.direct.as_ref().map(|d| d.lambda().to_bits()) != Some(lambda.to_bits()) {
+                    self.direct = Some(coarse::Direct::build(comm, &self.levels[l], self.singular));
+                }
+                let d = self.direct.as_ref().expect("built above");
+                if d.solve(comm, &mut self.levels[l]) {
+                    return;
+                }
             }
             let omega = self.params.omega;
             let lev = &mut self.levels[l];

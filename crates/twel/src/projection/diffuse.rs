@@ -106,7 +106,6 @@ impl Diffusion {
         }
     }
 
-
     /// Spreads `phi` (owned cells) in place.
     pub fn apply(
         &mut self,
