@@ -269,7 +269,7 @@ fn validate(
     }
     if ck.is_some() && !octograin::studies::dlmfd::checkpoints(&name) {
         return Err(BadInput(format!(
-            "--checkpoint: validation '{name}' writes no checkpoints (the sphere-re… and ten-cate-… validations do)"
+            "--checkpoint: validation '{name}' writes no checkpoints (the sphere-re…, ten-cate-…, cubic-array…, hindered-settling, fluidized-bed…, wall-approach… and pair-approach… validations do)"
         ))
         .into());
     }

@@ -12,6 +12,11 @@
 //! (the no-slip surface of the trilinear stencils, `dlmfd` lib docs), the gap
 //! refinement not yet acting (δ = 4 surface cells). The sign is checked too:
 //! the coarse sphere drags too little.
+//!
+//! The same sweep stopped after 60 steps with a checkpoint (`--checkpoint`,
+//! `--stop-after-steps`) and resumed gives the straight sweep's λ bit for bit
+//! (reference: exact, a resume continues the same arithmetic), and once its
+//! checkpoint is gone its record reports it.
 
 #[test]
 fn the_sphere_approaching_a_wall_meets_brenners_resistance_at_one_radius() {
@@ -24,5 +29,63 @@ fn the_sphere_approaching_a_wall_meets_brenners_resistance_at_one_radius() {
     assert!(
         err < 0.0 && err > -0.08,
         "lambda {lambda} against {brenner}: {err}"
+    );
+
+    let dir = crate::common::scratch("dlmfd_wall", "resume");
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_octograin"))
+            .args([
+                "validate",
+                "wall-approach",
+                "--quick",
+                "--json",
+                "--checkpoint",
+            ])
+            .arg(&dir)
+            .args(extra)
+            .env("RAYON_NUM_THREADS", "1")
+            .output()
+            .expect("the octograin binary runs")
+    };
+    let lambda_of = |out: &std::process::Output| -> (f64, bool) {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let f = doc["figures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| {
+                f["metric"] == "lambda = F / (6 pi mu a U)"
+                    && f["name"].as_str().unwrap().ends_with("delta/a 1")
+            })
+            .expect("the row at delta/a 1")
+            .clone();
+        (f["value"].as_f64().unwrap(), f["from_record"].is_object())
+    };
+    let stopped = run(&["--stop-after-steps", "60"]);
+    let why = String::from_utf8_lossy(&stopped.stderr);
+    assert!(
+        !stopped.status.success() && why.contains("stopped at step 60"),
+        "{why}"
+    );
+    let (resumed, _) = lambda_of(&run(&[]));
+    assert_eq!(
+        resumed.to_bits(),
+        lambda.to_bits(),
+        "{resumed} against {lambda}"
+    );
+    for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+        if entry.path().to_string_lossy().ends_with(".ckpt.h5") {
+            std::fs::remove_file(entry.path()).unwrap();
+        }
+    }
+    let (reported, from_record) = lambda_of(&run(&[]));
+    assert!(
+        from_record && reported.to_bits() == lambda.to_bits(),
+        "{reported}"
     );
 }

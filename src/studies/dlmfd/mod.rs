@@ -203,6 +203,8 @@ pub fn checkpoints(name: &str) -> bool {
         || name == "sphere-drag-curve"
         || name == "hindered-settling"
         || name.starts_with("fluidized-bed")
+        || name.starts_with("wall-approach")
+        || name.starts_with("pair-approach")
 }
 
 /// The validation `name`; with `ck`, the runs of `checkpoints(name)` write
@@ -250,10 +252,10 @@ fn run_here(
         return dkt::validate(comm, name, rest, quick, out);
     }
     if let Some(rest) = name.strip_prefix("pair-approach") {
-        return pair_approach::validate(comm, name, rest, quick);
+        return pair_approach::validate(comm, name, rest, quick, ck);
     }
     if let Some(rest) = name.strip_prefix("wall-approach") {
-        return wall_approach::validate(comm, name, rest, quick, out);
+        return wall_approach::validate(comm, name, rest, quick, out, ck);
     }
     if let Some(rest) = name.strip_prefix("spheroid-stokes") {
         return spheroid::validate(comm, name, rest, quick);

@@ -26,7 +26,10 @@
 //! Variants: `resolved` (the gap refinement on, down to cells of D/64 in the
 //! film) and `neither` (off, no correction).
 
-use super::wall_approach::{at_gap, gap_levels, sweep, Variant, WallResult, GAPS, GATE, GATED};
+use super::session::Checkpointing;
+use super::wall_approach::{
+    at_gap, gap_levels, sweep, Checkpointed, Variant, WallResult, GAPS, GATE, GATED,
+};
 use crate::setup::from_text;
 use crate::studies::report::{Figure, Report};
 use dlmfd::{DlmfdError, Motion, Setup};
@@ -70,6 +73,8 @@ pub struct PairRun {
     pub setup: Setup,
     pub radius: Real,
     pub speed: Real,
+    pub start: Real,
+    pub end: Real,
     pub t_end: Real,
 }
 
@@ -132,23 +137,58 @@ impl PairRun {
             variant,
             radius: ps[0].radius,
             speed: ps[0].velocity[2],
+            start,
+            end,
             t_end,
             setup,
         })
+    }
+
+    /// What a checkpoint of this sweep must match (`session`).
+    pub fn describe(&self) -> String {
+        format!(
+            "pair approach at {} cells/D, {}, g/a {} to {}",
+            self.cells_per_d,
+            self.variant.name(),
+            self.start,
+            self.end
+        )
+    }
+
+    /// The checkpoint's and the record's file stem.
+    pub fn stem(&self) -> String {
+        format!(
+            "pair-approach-{}-{}-{}-{}",
+            self.cells_per_d,
+            self.variant.name(),
+            self.start,
+            self.end
+        )
     }
 }
 
 /// The sweep (`wall_approach::sweep`): the gap between the surfaces, and the
 /// mean of the forces resisting each sphere's motion (−F_z on the rising one,
-/// +F_z on the other; the step's records are the last, one per particle).
-pub fn run(comm: &Comm, case: &PairRun) -> Result<WallResult, crate::Error> {
+/// +F_z on the other; the step's records are the last, one per particle),
+/// checkpointed by `plan` as `STEM.dlmfd.ckpt.h5` (`PairRun::stem`).
+pub fn run(
+    comm: &Comm,
+    case: &PairRun,
+    plan: Option<&Checkpointing>,
+) -> Result<WallResult, crate::Error> {
     let a = case.radius;
+    let at = Checkpointed {
+        plan,
+        stem: case.stem(),
+        describe: case.describe(),
+    };
     sweep(
         comm,
         &case.setup,
         case.t_end,
         a,
         case.speed,
+        at,
         pair_lambda,
         |dl| {
             let fz = |k: usize| {
@@ -168,7 +208,13 @@ pub fn run(comm: &Comm, case: &PairRun) -> Result<WallResult, crate::Error> {
 /// 16 cells/D to 0.098 (g/a = 1, 0.5, 0.25, 0.1 gated at 3 % on the resolved
 /// variant), both variants; `pair-approach-N`: N cells/D only; `--quick`: 8
 /// cells/D, resolved, from g/a = 1.2 to 0.98 (the row g/a = 1), reported.
-pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Report, crate::Error> {
+pub fn validate(
+    comm: &Comm,
+    name: &str,
+    rest: &str,
+    quick: bool,
+    ck: Option<&Checkpointing>,
+) -> Result<Report, crate::Error> {
     let both = [Variant::Resolved, Variant::Neither];
     let plans: Vec<(u32, Vec<Variant>, Real, Real, usize)> = match (rest, quick) {
         (_, true) => vec![(8, vec![Variant::Resolved], 1.2, 0.98, 0)],
@@ -196,9 +242,10 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
     for (n, variants, start, end, gated) in plans {
         for v in variants {
             let case = PairRun::new(n, v, start, end)?;
-            let r = run(comm, &case)?;
+            let r = run(comm, &case, ck)?;
             let (history, cells_max, cpu) = (&r.history, r.cells_max, r.cpu_s);
             let tag = format!("{name} {n} cells/D {}", v.name());
+            let first = figures.len();
             for (i, &g) in GAPS.iter().enumerate() {
                 let Some((lambda, s)) = at_gap(history, g) else {
                     continue;
@@ -250,6 +297,10 @@ pub fn validate(comm: &Comm, name: &str, rest: &str, quick: bool) -> Result<Repo
                     steps,
                     wall,
                 ));
+            }
+            let from = r.from_record.as_ref();
+            for f in &mut figures[first..] {
+                *f = f.clone().from(from);
             }
         }
     }

@@ -48,16 +48,24 @@
 //! lubrication force added below a cut-off gap), is named but not run here.
 //!
 //! Cost: the viscous-stage bound dt ≤ 0.5 h²/ν (`dlmfd::params`) holds at the
-//! finest cell, so each gap level divides the step by 4.
+//! finest cell, so each gap level divides the step by 4. With `--checkpoint
+//! DIR` a sweep writes its checkpoints on the plan's schedule and resumes from
+//! them (`session`; its samples stored with them, the same bits as a sweep
+//! run through), and a finished sweep leaves its record, which reports it
+//! once the checkpoint is gone.
 
 use super::figures::output_error;
+use super::record::{Histories, Recorded, Scalars};
+use super::session::{Checkpointing, Session};
 use super::spheroid::cpu_seconds;
 use crate::setup::from_text;
-use crate::studies::report::{Figure, Report};
+use crate::studies::report::{Figure, FromRecord, Report};
+use dlmfd::checkpoint::hex;
 use dlmfd::{DlmfdError, Motion, Setup};
 use flow::Wall;
 use math::Real;
 use parallel::Comm;
+use serde_json::json;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
@@ -242,6 +250,34 @@ impl WallRun {
     pub fn reynolds(&self) -> Real {
         self.speed * self.radius / self.setup.flow.nu
     }
+
+    /// What a checkpoint of this sweep must match (`session`).
+    pub fn describe(&self) -> String {
+        format!(
+            "wall approach at {} cells/D, {}, delta/a {} to {}, box x{}",
+            self.cells_per_d,
+            self.variant.name(),
+            self.start,
+            self.end,
+            self.scale
+        )
+    }
+
+    /// The checkpoint's and the record's file stem.
+    pub fn stem(&self) -> String {
+        let boxed = if self.scale > 1 {
+            format!("-box{}", self.scale)
+        } else {
+            String::new()
+        };
+        format!(
+            "wall-approach-{}-{}{boxed}-{}-{}",
+            self.cells_per_d,
+            self.variant.name(),
+            self.start,
+            self.end
+        )
+    }
 }
 
 /// One step of a sweep.
@@ -267,17 +303,97 @@ pub struct WallResult {
     pub cpu_s: Real,
     pub uzawa_per_step: Real,
     pub finest_level: u8,
+    /// the record it was reported from (None: run, or reported from its checkpoint)
+    #[serde(skip)]
+    pub from_record: Option<FromRecord>,
 }
 
-/// The sweep: steps until the end time, adapting as `octograin run` does.
-pub fn run(comm: &Comm, case: &WallRun) -> Result<WallResult, crate::Error> {
+impl Sample {
+    /// The sample as the words a checkpoint and a record keep.
+    fn words(&self) -> [Real; 7] {
+        [
+            self.t,
+            self.gap,
+            self.lambda,
+            self.cells as Real,
+            self.gap_cells as Real,
+            self.steps as Real,
+            self.wall_s,
+        ]
+    }
+    fn of(w: [Real; 7]) -> Sample {
+        Sample {
+            t: w[0],
+            gap: w[1],
+            lambda: w[2],
+            cells: w[3] as usize,
+            gap_cells: w[4] as usize,
+            steps: w[5] as u64,
+            wall_s: w[6],
+        }
+    }
+}
+
+impl Recorded for WallResult {
+    const STUDY: &'static str = "approach";
+
+    fn write(&self, s: &mut Scalars, h: &mut Histories) {
+        s.count("cells_max", self.cells_max as u64);
+        s.count("steps", self.steps);
+        s.real("wall_s", self.wall_s);
+        s.real("cpu_s", self.cpu_s);
+        s.real("uzawa_per_step", self.uzawa_per_step);
+        s.count("finest_level", self.finest_level as u64);
+        let rows: Vec<[Real; 7]> = self.history.iter().map(Sample::words).collect();
+        h.put(
+            "history",
+            [
+                "t",
+                "gap",
+                "lambda",
+                "cells",
+                "gap_cells",
+                "steps",
+                "wall_s",
+            ],
+            &rows,
+        );
+    }
+
+    fn read(s: &Scalars, h: &Histories) -> Result<WallResult, String> {
+        Ok(WallResult {
+            history: h.get::<7>("history")?.into_iter().map(Sample::of).collect(),
+            cells_max: s.get_count("cells_max")? as usize,
+            steps: s.get_count("steps")?,
+            wall_s: s.get_real("wall_s")?,
+            cpu_s: s.get_real("cpu_s")?,
+            uzawa_per_step: s.get_real("uzawa_per_step")?,
+            finest_level: s.get_count("finest_level")? as u8,
+            from_record: None,
+        })
+    }
+}
+
+/// The sweep: steps until the end time, adapting as `octograin run` does,
+/// checkpointed by `plan` as `STEM.dlmfd.ckpt.h5` (`WallRun::stem`).
+pub fn run(
+    comm: &Comm,
+    case: &WallRun,
+    plan: Option<&Checkpointing>,
+) -> Result<WallResult, crate::Error> {
     let a = case.radius;
+    let at = Checkpointed {
+        plan,
+        stem: case.stem(),
+        describe: case.describe(),
+    };
     sweep(
         comm,
         &case.setup,
         case.t_end,
         a,
         case.speed,
+        at,
         brenner,
         |dl| {
             let fz = dl.series.last().expect("one record per step").force[2];
@@ -286,25 +402,69 @@ pub fn run(comm: &Comm, case: &WallRun) -> Result<WallResult, crate::Error> {
     )
 }
 
+/// Where a sweep keeps its checkpoints: the plan (None: none), the file's
+/// stem and the run's description, which a checkpoint must match.
+pub struct Checkpointed<'a> {
+    pub plan: Option<&'a Checkpointing>,
+    pub stem: String,
+    pub describe: String,
+}
+
 /// Steps `setup` to `t_end`, adapting as `octograin run` does, and samples each
 /// step: `measure` gives the gap δ/a and the force resisting the motion, λ is
 /// that force over 6π μ a U (`reference`: the exact λ, for the progress lines).
+/// Checkpointed as `at` says; a finished sweep's record reports it.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep(
     comm: &Comm,
     s: &Setup,
     t_end: Real,
     a: Real,
     u: Real,
+    at: Checkpointed,
     reference: fn(Real) -> Real,
     measure: impl Fn(&dlmfd::Dlmfd) -> (Real, Real),
 ) -> Result<WallResult, crate::Error> {
     let (t0, c0) = (Instant::now(), cpu_seconds());
-    let (mut flow, mut dl) = s.start(comm)?;
+    let mut session = Session::new(at.plan, &at.stem, at.describe);
+    if let Some((mut r, from)) = session.recorded::<WallResult>(comm)? {
+        r.from_record = Some(from);
+        return Ok(r);
+    }
     let (h, shell) = (s.surface_h(), s.refine.shell);
     let mu = s.params.rho_f * s.flow.nu;
     let mut history = Vec::new();
-    let (mut cells_max, mut finest) = (flow.tree.len(), 0);
-    while flow.t < t_end * (1.0 - 1e-12) {
+    let (mut wall_before, mut cpu_before, mut finished) = (0.0, 0.0, false);
+    let (mut cells_max, mut finest) = (0, 0);
+    let (mut flow, mut dl) = match session.resume(comm, s)? {
+        Some(r) => {
+            let v = &r.driver;
+            history = session
+                .driver_words::<7>(v, "history")?
+                .into_iter()
+                .map(Sample::of)
+                .collect();
+            let [[cm, fl, wb, cb]] = session.driver_words(v, "figures")?[..] else {
+                return Err(session.corrupt("figures").into());
+            };
+            (cells_max, finest) = (cm as usize, fl as u8);
+            (wall_before, cpu_before) = (wb, cb);
+            finished = v["finished"].as_bool() == Some(true);
+            (r.flow, r.dl)
+        }
+        None => s.start(comm)?,
+    };
+    cells_max = cells_max.max(flow.tree.len());
+    let wall = |t0: &Instant| wall_before + t0.elapsed().as_secs_f64();
+    let driver = |history: &[Sample], cells_max: usize, finest: u8| {
+        let flat: Vec<Real> = history.iter().flat_map(Sample::words).collect();
+        json!({
+            "history": hex(&flat),
+            "figures": hex(&[cells_max as Real, finest as Real, wall(&t0),
+                cpu_before + cpu_seconds() - c0]),
+        })
+    };
+    while !finished && flow.t < t_end * (1.0 - 1e-12) {
         let due = s.adapt_every > 0 && dl.steps % s.adapt_every == 0;
         if dl.steps > 0 && (due || dl.strayed(shell, h)) {
             dl.adapt(comm, &mut flow, &s.adapt, &s.refine)?;
@@ -325,7 +485,7 @@ pub fn sweep(
             cells: flow.tree.len(),
             gap_cells: st.gap_cells,
             steps: dl.steps,
-            wall_s: t0.elapsed().as_secs_f64(),
+            wall_s: wall(&t0),
         };
         history.push(sample);
         if std::env::var_os("OCTOGRAIN_PROGRESS").is_some() && comm.is_root() && dl.steps % 50 == 0
@@ -343,16 +503,28 @@ pub fn sweep(
                 st.uzawa.iterations
             );
         }
+        if flow.t < t_end * (1.0 - 1e-12) {
+            session.after_step(comm, &flow, &dl, || driver(&history, cells_max, finest))?;
+        }
     }
-    Ok(WallResult {
+    if !finished {
+        session.finish(comm, &flow, &dl, driver(&history, cells_max, finest))?;
+    }
+    let result = WallResult {
         history,
         cells_max,
         steps: dl.steps,
-        wall_s: t0.elapsed().as_secs_f64(),
-        cpu_s: cpu_seconds() - c0,
+        // a finished checkpoint's times are the run's, not this reading of it
+        wall_s: if finished { wall_before } else { wall(&t0) },
+        cpu_s: cpu_before + if finished { 0.0 } else { cpu_seconds() - c0 },
         uzawa_per_step: dl.uzawa_iterations as Real / dl.steps.max(1) as Real,
         finest_level: finest,
-    })
+        from_record: None,
+    };
+    if at.plan.is_some() && (!finished || !session.record_path().is_file()) {
+        session.save_record(comm, &result)?;
+    }
+    Ok(result)
 }
 
 /// λ as the sweep passed the gap `g` (δ/a): 1/λ interpolated linearly in δ
@@ -498,6 +670,7 @@ pub fn validate(
     rest: &str,
     quick: bool,
     out: Option<&Path>,
+    ck: Option<&Checkpointing>,
 ) -> Result<Report, crate::Error> {
     let both: &'static [Variant] = &VARIANTS;
     let plan = |n, variants, start, end, gated, scale| Plan {
@@ -545,8 +718,12 @@ pub fn validate(
     for p in &plans {
         for &v in p.variants {
             let case = WallRun::new(p.n, v, p.start, p.end, p.scale)?;
-            let r = run(comm, &case)?;
-            figures.extend(sweep_figures(name, &case, &r, &GAPS, p.gated));
+            let r = run(comm, &case, ck)?;
+            figures.extend(
+                sweep_figures(name, &case, &r, &GAPS, p.gated)
+                    .into_iter()
+                    .map(|f| f.from(r.from_record.as_ref())),
+            );
             if p.scale > 1 {
                 continue;
             }
