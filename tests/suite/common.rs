@@ -63,15 +63,22 @@ pub fn quick_figure(study: &str, metric: &str, row: &str) -> (f64, f64) {
         "{}",
         String::from_utf8_lossy(&ran.stderr)
     );
-    let doc: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
-    let f = doc["figures"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|f| f["metric"] == metric && f["name"].as_str().unwrap().ends_with(row))
-        .unwrap_or_else(|| panic!("a figure of {metric} at {row}"));
+    let f = figure_in(&ran.stdout, metric, row);
     (
         f["value"].as_f64().unwrap(),
         f["reference"].as_f64().unwrap(),
     )
+}
+
+/// The figure of `metric` whose name ends in `row` in a `validate --json`
+/// report (`stdout`).
+pub fn figure_in(stdout: &[u8], metric: &str, row: &str) -> serde_json::Value {
+    let doc: serde_json::Value = serde_json::from_slice(stdout).unwrap();
+    doc["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["metric"] == metric && f["name"].as_str().unwrap().ends_with(row))
+        .unwrap_or_else(|| panic!("a figure of {metric} at {row}"))
+        .clone()
 }

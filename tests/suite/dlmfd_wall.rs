@@ -53,17 +53,7 @@ fn the_sphere_approaching_a_wall_meets_brenners_resistance_at_one_radius() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        let f = doc["figures"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|f| {
-                f["metric"] == "lambda = F / (6 pi mu a U)"
-                    && f["name"].as_str().unwrap().ends_with("delta/a 1")
-            })
-            .expect("the row at delta/a 1")
-            .clone();
+        let f = crate::common::figure_in(&out.stdout, "lambda = F / (6 pi mu a U)", "delta/a 1");
         (f["value"].as_f64().unwrap(), f["from_record"].is_object())
     };
     let stopped = run(&["--stop-after-steps", "60"]);

@@ -77,27 +77,7 @@ pub fn calibrate(c: &Checker, k: &CalibrateSpec, case: &Case) -> Result<(), Case
             real(k.kernel_width),
             None,
         )?;
-        c.ensure(
-            super::twel_check::DIFFUSIONS.contains(&k.diffusion.as_str()),
-            "calibrate.diffusion",
-            format!("{:?}", k.diffusion),
-            None,
-        )?;
-        if k.diffusion == "explicit" && c.index.contains("calibrate.diffusion_steps") {
-            return Err(c.error(
-                c.index.line_of("calibrate.diffusion_steps"),
-                "calibrate.diffusion_steps",
-                "(set)",
-                "only with diffusion = \"implicit\" (the explicit scheme takes the steps its stability asks)"
-                    .into(),
-            ));
-        }
-        c.ensure(
-            (1..=64).contains(&k.diffusion_steps),
-            "calibrate.diffusion_steps",
-            k.diffusion_steps,
-            None,
-        )?;
+        super::twel_check::diffusion(c, "calibrate", &k.diffusion, k.diffusion_steps)?;
     }
     let level = filter_level(case);
     let fits = level.is_some_and(|l| l <= case.mesh.level);

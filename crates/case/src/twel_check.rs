@@ -13,6 +13,33 @@ use math::Real;
 /// The Gaussian's diffusion schemes (`twel::projection::diffuse`).
 pub const DIFFUSIONS: [&str; 2] = ["implicit", "explicit"];
 
+/// `PREFIX.diffusion` one of `DIFFUSIONS`; `PREFIX.diffusion_steps` in 1..=64
+/// with the implicit scheme, and not given with the explicit one (which takes
+/// the steps its stability asks).
+pub fn diffusion(c: &Checker, prefix: &str, scheme: &str, steps: u32) -> Result<(), CaseError> {
+    let key = format!("{prefix}.diffusion");
+    let steps_key = format!("{prefix}.diffusion_steps");
+    c.ensure(
+        DIFFUSIONS.contains(&scheme),
+        &key,
+        format!("{scheme:?}"),
+        None,
+    )?;
+    if scheme == "implicit" {
+        return c.ensure((1..=64).contains(&steps), &steps_key, steps, None);
+    }
+    if c.index.contains(&steps_key) {
+        return Err(c.error(
+            c.index.line_of(&steps_key),
+            &steps_key,
+            "(set)",
+            "only with diffusion = \"implicit\" (the explicit scheme takes the steps its stability asks)"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
 /// The Gaussian's floor: the bounding cube's own width, 1/√12 diameters.
 pub const KERNEL_WIDTH_MIN: Real = 0.288_675_134_594_812_9;
 
@@ -193,30 +220,7 @@ pub fn twel(c: &Checker, t: &TwelSpec, case: &Case) -> Result<(), CaseError> {
                 shortest / (4.0 * d)
             )),
         )?;
-        c.ensure(
-            DIFFUSIONS.contains(&t.diffusion.as_str()),
-            "twel.diffusion",
-            format!("{:?}", t.diffusion),
-            None,
-        )?;
-        if t.diffusion == "explicit" {
-            if c.index.contains("twel.diffusion_steps") {
-                return Err(c.error(
-                    c.index.line_of("twel.diffusion_steps"),
-                    "twel.diffusion_steps",
-                    "(set)",
-                    "only with diffusion = \"implicit\" (the explicit scheme takes the steps its stability asks)"
-                        .into(),
-                ));
-            }
-        } else {
-            c.ensure(
-                (1..=64).contains(&t.diffusion_steps),
-                "twel.diffusion_steps",
-                t.diffusion_steps,
-                None,
-            )?;
-        }
+        diffusion(c, "twel", &t.diffusion, t.diffusion_steps)?;
     } else {
         for key in [
             "twel.kernel_width",
